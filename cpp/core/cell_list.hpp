@@ -1,0 +1,206 @@
+// Cell-linked list over a Box<D>: particles binned into cells no smaller than the search radius,
+// counting-sorted by cell in O(N), with a sorted copy of the coordinates so that the inner loop
+// of a neighbour query reads contiguous memory.
+//
+// Periodic axes are searched through minimum-image displacements; when a periodic axis has fewer
+// than three cells, the stencil is deduplicated so that no cell (hence no pair) is visited twice.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "box.hpp"
+#include "types.hpp"
+
+namespace edacsph {
+
+template <int D>
+class CellList {
+ public:
+  // Bin n particles whose coordinates are the columns pos[0..D). Coordinates on periodic axes may lie
+  // outside the box (they are wrapped); on other axes they must lie within [lo, hi].
+  // Coordinate a of particle i is pos[a][i * stride] (stride 1 for property columns, D for an (N, D) array).
+  void build(const Box<D>& box, double radius, const std::array<const double*, D>& pos, std::size_t n,
+             std::size_t stride = 1) {
+    if (!(radius > 0.0) || !std::isfinite(radius)) throw InputError("radius must be a positive finite number");
+    if (n > static_cast<std::size_t>(std::numeric_limits<PIndex>::max()))
+      throw InputError("too many particles for 32-bit neighbour indices");
+    box_ = box;
+    radius_ = radius;
+    n_ = n;
+    for (int a = 0; a < D; ++a) {
+      if (box.periodic[a] && radius > 0.5 * box.length(a))
+        throw InputError(std::string("radius ") + std::to_string(radius) + " is more than half the periodic box length " +
+                         std::to_string(box.length(a)) + " along axis " + axis_name(a));
+      xs_[a].resize(n);
+    }
+    wrap_and_bound(pos, stride);
+    size_grid();
+    bin();
+  }
+
+  std::size_t size() const { return n_; }
+  double radius() const { return radius_; }
+  const Box<D>& box() const { return box_; }
+  std::int64_t num_cells() const { return ncells_; }
+  const std::array<std::int64_t, D>& cells_per_axis() const { return nc_; }
+  // Sorted position k -> particle index, and particle index -> sorted position.
+  const std::vector<PIndex>& order() const { return order_; }
+  const std::vector<PIndex>& rank() const { return rank_; }
+  const std::vector<Offset>& cell_start() const { return cell_start_; }
+  // Wrapped coordinates in sorted order.
+  const double* sorted_coords(int a) const { return xs_[a].data(); }
+  std::int64_t cell_of_sorted(std::size_t k) const { return cell_sorted_[k]; }
+
+  // Call f(c) for every distinct cell c in the 3^D stencil around cell `cell`.
+  template <class F>
+  void for_each_neighbor_cell(std::int64_t cell, F&& f) const {
+    std::array<std::array<std::int64_t, 3>, D> cand{};
+    std::array<int, D> count{};
+    std::int64_t rest = cell;
+    for (int a = D - 1; a >= 0; --a) {
+      const std::int64_t c = rest % nc_[a];
+      rest /= nc_[a];
+      int m = 0;
+      for (int off = -1; off <= 1; ++off) {
+        std::int64_t cc = c + off;
+        if (box_.periodic[a]) {
+          cc = (cc + nc_[a]) % nc_[a];
+        } else if (cc < 0 || cc >= nc_[a]) {
+          continue;
+        }
+        bool dup = false;
+        for (int t = 0; t < m; ++t) dup = dup || cand[a][t] == cc;
+        if (!dup) cand[a][m++] = cc;
+      }
+      count[a] = m;
+    }
+    if constexpr (D == 2) {
+      for (int i = 0; i < count[0]; ++i)
+        for (int j = 0; j < count[1]; ++j) f(cand[0][i] * nc_[1] + cand[1][j]);
+    } else {
+      for (int i = 0; i < count[0]; ++i)
+        for (int j = 0; j < count[1]; ++j)
+          for (int k = 0; k < count[2]; ++k) f((cand[0][i] * nc_[1] + cand[1][j]) * nc_[2] + cand[2][k]);
+    }
+  }
+
+  // Minimum-image squared distance between sorted positions k and m.
+  double distance2(std::size_t k, std::size_t m) const {
+    double r2 = 0.0;
+    for (int a = 0; a < D; ++a) {
+      const double d = box_.minimum_image(xs_[a][m] - xs_[a][k], a);
+      r2 += d * d;
+    }
+    return r2;
+  }
+
+ private:
+  void wrap_and_bound(const std::array<const double*, D>& pos, std::size_t stride) {
+    for (int a = 0; a < D; ++a) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (std::size_t i = 0; i < n_; ++i) {
+        const double x = pos[a][i * stride];
+        if (!std::isfinite(x))
+          throw InputError(std::string("coordinate ") + axis_name(a) + " of point " + std::to_string(i) + " is not finite");
+        double w = x;
+        if (box_.periodic[a]) {
+          w = box_.wrap(x, a);
+        } else if (x < box_.lo[a] || x > box_.hi[a]) {
+          throw InputError(std::string("point ") + std::to_string(i) + " lies outside the box along axis " +
+                           axis_name(a) + ": " + std::to_string(x) + " not in [" + std::to_string(box_.lo[a]) + ", " +
+                           std::to_string(box_.hi[a]) + "]");
+        }
+        xs_[a][i] = w;
+        lo = std::min(lo, w);
+        hi = std::max(hi, w);
+      }
+      // The grid covers the whole box on periodic axes, and only the points' extent on the others
+      // (clustered points in a large box then still get small cells).
+      if (box_.periodic[a] || n_ == 0) {
+        glo_[a] = box_.lo[a];
+        glen_[a] = box_.length(a);
+      } else {
+        glo_[a] = lo;
+        glen_[a] = hi - lo;
+      }
+    }
+  }
+
+  void size_grid() {
+    // Cells at least `radius` wide; coarsen only if the grid would hold far more cells than points.
+    const double max_cells = std::max<double>(1024.0, 4.0 * static_cast<double>(n_));
+    double width = radius_;
+    for (;;) {
+      double total = 1.0;
+      std::array<double, D> ncd{};
+      for (int a = 0; a < D; ++a) {
+        ncd[a] = std::max(1.0, std::floor(glen_[a] / width));
+        total *= ncd[a];
+      }
+      if (total <= max_cells) {
+        for (int a = 0; a < D; ++a) nc_[a] = static_cast<std::int64_t>(ncd[a]);
+        break;
+      }
+      width *= 1.5;
+    }
+    ncells_ = 1;
+    for (int a = 0; a < D; ++a) {
+      inv_w_[a] = static_cast<double>(nc_[a]) / (glen_[a] > 0.0 ? glen_[a] : 1.0);
+      ncells_ *= nc_[a];
+    }
+  }
+
+  std::int64_t cell_index(std::size_t i) const {
+    std::int64_t c = 0;
+    for (int a = 0; a < D; ++a) {
+      auto ca = static_cast<std::int64_t>((xs_[a][i] - glo_[a]) * inv_w_[a]);
+      ca = std::clamp<std::int64_t>(ca, 0, nc_[a] - 1);  // points on the upper face
+      c = c * nc_[a] + ca;
+    }
+    return c;
+  }
+
+  void bin() {
+    std::vector<std::int64_t> cell(n_);
+    cell_start_.assign(static_cast<std::size_t>(ncells_) + 1, 0);
+    for (std::size_t i = 0; i < n_; ++i) {
+      cell[i] = cell_index(i);
+      ++cell_start_[static_cast<std::size_t>(cell[i]) + 1];
+    }
+    for (std::int64_t c = 0; c < ncells_; ++c) cell_start_[c + 1] += cell_start_[c];
+    std::vector<Offset> fill(cell_start_.begin(), cell_start_.end() - 1);
+    order_.resize(n_);
+    rank_.resize(n_);
+    cell_sorted_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) {  // stable: particles keep their relative order in a cell
+      const auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(cell[i])]++);
+      order_[k] = static_cast<PIndex>(i);
+      rank_[i] = static_cast<PIndex>(k);
+      cell_sorted_[k] = cell[i];
+    }
+    Column tmp(n_);
+    for (int a = 0; a < D; ++a) {
+      for (std::size_t k = 0; k < n_; ++k) tmp[k] = xs_[a][static_cast<std::size_t>(order_[k])];
+      xs_[a].swap(tmp);
+    }
+  }
+
+  using Column = std::vector<double>;
+  Box<D> box_;
+  double radius_ = 0.0;
+  std::size_t n_ = 0;
+  Vec<D> glo_ = Vec<D>::Zero(), glen_ = Vec<D>::Ones(), inv_w_ = Vec<D>::Ones();
+  std::array<std::int64_t, D> nc_{};
+  std::int64_t ncells_ = 0;
+  std::vector<Offset> cell_start_;
+  std::vector<PIndex> order_, rank_;
+  std::vector<std::int64_t> cell_sorted_;
+  std::array<Column, D> xs_;
+};
+
+}  // namespace edacsph

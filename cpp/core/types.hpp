@@ -1,0 +1,35 @@
+// Basic types shared by the whole core. No Python here.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace edacsph {
+
+// A small fixed-size vector; D is a template parameter so 2D code carries no third component.
+template <int D>
+using Vec = Eigen::Matrix<double, D, 1>;
+
+template <int D>
+using Mat = Eigen::Matrix<double, D, D>;
+
+// Particle indices inside neighbour lists: 32 bits halve the memory traffic of the pair loop.
+using PIndex = std::int32_t;
+// Offsets into neighbour lists and pair counts can exceed 2^31.
+using Offset = std::int64_t;
+
+// Errors in user input that the bindings turn into Python ValueError.
+struct InputError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+constexpr const char* axis_name(int a) { return a == 0 ? "x" : (a == 1 ? "y" : "z"); }
+
+template <int D>
+constexpr void check_dim() {
+  static_assert(D == 2 || D == 3, "edacsph supports 2D and 3D");
+}
+
+}  // namespace edacsph
