@@ -36,7 +36,7 @@ struct CubicSpline {
 struct QuinticSpline {
   static constexpr const char* name = "quintic";
   static constexpr double q_max = 3.0;
-  static constexpr double sigma(int dim) { return dim == 2 ? 7.0 / (478.0 * kPi) : 3.0 / (359.0 * kPi); }
+  static constexpr double sigma(int dim) { return dim == 2 ? 7.0 / (478.0 * kPi) : 1.0 / (120.0 * kPi); }
   static double w(double q) {
     if (q >= 3.0) return 0.0;
     const double a = 3.0 - q, b = 2.0 - q, c = 1.0 - q;

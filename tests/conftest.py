@@ -1,0 +1,32 @@
+"""Shared test helpers."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def brute_force_pairs(points, radius, lo=None, hi=None, periodic=None):
+    """All pairs i < j closer than radius, by exhaustive search with the same arithmetic as the
+    core: d = x_j - x_i, minimum image on periodic axes, r^2 = sum d^2 < radius^2."""
+    pts = np.asarray(points, dtype=float)
+    n, dim = pts.shape
+    per = [False] * dim if periodic is None else list(periodic)
+    out_i, out_j = [], []
+    for i in range(n - 1):
+        d = pts[i + 1 :] - pts[i]
+        for a in range(dim):
+            if per[a]:
+                length = hi[a] - lo[a]
+                da = d[:, a]
+                da = np.where(da > 0.5 * length, da - length, da)
+                da = np.where(da < -0.5 * length, da + length, da)
+                d[:, a] = da
+        r2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+        if dim == 3:
+            r2 = r2 + d[:, 2] * d[:, 2]
+        js = np.nonzero(r2 < radius * radius)[0] + i + 1
+        out_i.append(np.full(len(js), i))
+        out_j.append(js)
+    if not out_i:
+        return set()
+    return set(zip(np.concatenate(out_i).tolist(), np.concatenate(out_j).tolist()))
