@@ -24,21 +24,18 @@ template <int D>
 py::tuple pairs(const ArrayD& pts, double radius, const std::vector<double>& lo, const std::vector<double>& hi,
                 const std::vector<bool>& periodic) {
   CellList<D> cl = bin_points<D>(pts, radius, lo, hi, periodic);
-  std::vector<std::array<PIndex, 2>> pr;
+  PairBlocks blocks;
   {
     py::gil_scoped_release nogil;
-    find_pairs(cl, pr);
+    blocks = find_pairs(cl);
   }
-  const auto np = static_cast<py::ssize_t>(pr.size());
+  const auto np = static_cast<py::ssize_t>(blocks.total());
   py::array_t<std::int64_t> i(np), j(np);
   auto* ip = i.mutable_data();
   auto* jp = j.mutable_data();
   {
     py::gil_scoped_release nogil;
-    for (py::ssize_t k = 0; k < np; ++k) {
-      ip[k] = pr[static_cast<std::size_t>(k)][0];
-      jp[k] = pr[static_cast<std::size_t>(k)][1];
-    }
+    blocks.write(ip, jp);
   }
   return py::make_tuple(i, j);
 }

@@ -168,10 +168,10 @@ class CellList {
   void bin() {
     std::vector<std::int64_t> cell(n_);
     cell_start_.assign(static_cast<std::size_t>(ncells_) + 1, 0);
-    for (std::size_t i = 0; i < n_; ++i) {
-      cell[i] = cell_index(i);
-      ++cell_start_[static_cast<std::size_t>(cell[i]) + 1];
-    }
+    const auto n = static_cast<std::int64_t>(n_);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) cell[static_cast<std::size_t>(i)] = cell_index(static_cast<std::size_t>(i));
+    for (std::size_t i = 0; i < n_; ++i) ++cell_start_[static_cast<std::size_t>(cell[i]) + 1];
     for (std::int64_t c = 0; c < ncells_; ++c) cell_start_[c + 1] += cell_start_[c];
     std::vector<Offset> fill(cell_start_.begin(), cell_start_.end() - 1);
     order_.resize(n_);
@@ -185,7 +185,9 @@ class CellList {
     }
     Column tmp(n_);
     for (int a = 0; a < D; ++a) {
-      for (std::size_t k = 0; k < n_; ++k) tmp[k] = xs_[a][static_cast<std::size_t>(order_[k])];
+      const double* src = xs_[a].data();
+#pragma omp parallel for schedule(static)
+      for (std::int64_t k = 0; k < n; ++k) tmp[static_cast<std::size_t>(k)] = src[order_[static_cast<std::size_t>(k)]];
       xs_[a].swap(tmp);
     }
   }
