@@ -50,5 +50,6 @@ py::array view_of(const T* data, std::vector<py::ssize_t> shape, py::handle owne
 void export_kernels(py::module_& m);
 void export_particles(py::module_& m);
 void export_neighbors(py::module_& m);
+void export_solver(py::module_& m);
 
 }  // namespace edacsph::bind

@@ -11,7 +11,7 @@ namespace {
 template <int D>
 void export_array(py::module_& m, const char* cls) {
   using PA = ParticleArray<D>;
-  py::class_<PA>(m, cls)
+  py::class_<PA, std::shared_ptr<PA>>(m, cls)
       .def(py::init<std::string, std::size_t>(), py::arg("name"), py::arg("n") = 0)
       .def_property_readonly("name", &PA::name)
       .def_property_readonly("dim", [](const PA&) { return D; })

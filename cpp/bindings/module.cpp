@@ -18,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
   bind::export_kernels(m);
   bind::export_particles(m);
   bind::export_neighbors(m);
+  bind::export_solver(m);
 }

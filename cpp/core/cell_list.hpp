@@ -89,6 +89,19 @@ class CellList {
     }
   }
 
+  // The cell holding an arbitrary point (wrapped on periodic axes, clamped to the grid elsewhere:
+  // a point beyond the grid still finds every binned point within the radius through the edge cells).
+  std::int64_t cell_of_point(const Vec<D>& x) const {
+    std::int64_t c = 0;
+    for (int a = 0; a < D; ++a) {
+      const double w = box_.periodic[a] ? box_.wrap(x[a], a) : x[a];
+      const double f = std::floor((w - glo_[a]) * inv_w_[a]);
+      const auto ca = static_cast<std::int64_t>(std::clamp(f, 0.0, static_cast<double>(nc_[a] - 1)));
+      c = c * nc_[a] + ca;
+    }
+    return c;
+  }
+
   // Minimum-image squared distance between sorted positions k and m.
   double distance2(std::size_t k, std::size_t m) const {
     double r2 = 0.0;

@@ -77,6 +77,45 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
   }
 }
 
+// For each of n target points (coordinates tgt[a][i]), every binned point of `cells` closer than the
+// radius: a list from one particle array to another (fluid -> wall, wall -> fluid).
+template <int D>
+void build_query_list(const CellList<D>& cells, const CCols<D>& tgt, std::size_t n,
+                      NeighborList& out) {
+  const double r2max = cells.radius() * cells.radius();
+  const std::size_t nblocks = (n + detail::kBlock - 1) / detail::kBlock;
+  std::vector<std::vector<PIndex>> parts(nblocks);
+  out.offsets.assign(n + 1, 0);
+  const auto& order = cells.order();
+  const auto& start = cells.cell_start();
+  const Box<D>& box = cells.box();
+#pragma omp parallel for schedule(dynamic, 4)
+  for (std::int64_t b = 0; b < static_cast<std::int64_t>(nblocks); ++b) {
+    auto& buf = parts[static_cast<std::size_t>(b)];
+    const std::size_t i0 = static_cast<std::size_t>(b) * detail::kBlock, i1 = std::min(n, i0 + detail::kBlock);
+    for (std::size_t i = i0; i < i1; ++i) {
+      Vec<D> xi;
+      for (int a = 0; a < D; ++a) xi[a] = box.periodic[a] ? box.wrap(tgt[a][i], a) : tgt[a][i];
+      const std::size_t before = buf.size();
+      cells.for_each_neighbor_cell(cells.cell_of_point(xi), [&](std::int64_t c) {
+        for (Offset m = start[c]; m < start[c + 1]; ++m) {
+          double r2 = 0.0;
+          for (int a = 0; a < D; ++a) {
+            const double d = box.minimum_image(cells.sorted_coords(a)[m] - xi[a], a);
+            r2 += d * d;
+          }
+          if (r2 < r2max) buf.push_back(order[static_cast<std::size_t>(m)]);
+        }
+      });
+      out.offsets[i + 1] = static_cast<Offset>(buf.size() - before);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+  out.indices.clear();
+  out.indices.reserve(static_cast<std::size_t>(out.offsets[n]));
+  for (auto& p : parts) out.indices.insert(out.indices.end(), p.begin(), p.end());
+}
+
 // Pairs found block by block; `write` joins them in block order into two index arrays.
 struct PairBlocks {
   std::vector<std::vector<std::array<PIndex, 2>>> parts;

@@ -72,6 +72,7 @@ class ParticleArray {
     for (int a = 0; a < D; ++a) out[a] = data(position_names[a]);
     return out;
   }
+  std::array<const double*, D> cpositions() const { return positions(); }
   std::array<double*, D> velocities() {
     std::array<double*, D> out{};
     for (int a = 0; a < D; ++a) out[a] = data(velocity_names[a]);

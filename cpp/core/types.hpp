@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,17 @@ using Mat = Eigen::Matrix<double, D, D>;
 using PIndex = std::int32_t;
 // Offsets into neighbour lists and pair counts can exceed 2^31.
 using Offset = std::int64_t;
+
+// Column pointers of a D-vector property. Wrapped so that D is never deduced from std::array's
+// size_t parameter (a mismatch with int D); D is deduced from the other arguments instead.
+template <class T>
+struct NonDeduced {
+  using type = T;
+};
+template <int D>
+using CCols = typename NonDeduced<std::array<const double*, static_cast<std::size_t>(D)>>::type;
+template <int D>
+using MCols = typename NonDeduced<std::array<double*, static_cast<std::size_t>(D)>>::type;
 
 // Errors in user input that the bindings turn into Python ValueError.
 struct InputError : std::invalid_argument {

@@ -1,21 +1,29 @@
 """edacsph: Entropically Damped Artificial Compressibility SPH with a C++ core.
 
-The public API: particle arrays, kernels and neighbour search (more comes with the schemes).
+Script a case in a few lines::
+
+    import edacsph
+    scene = edacsph.cases.get("taylor_green").make(nx=50)
+    sim = edacsph.Simulation(scene, "edac", tf=1.0)
+    sim.run()
+    print(edacsph.cases.get("taylor_green").errors(scene, sim.t))
 """
 
 from __future__ import annotations
 
-from . import _core
+from . import _core, cases, schemes
 from .kernels import Kernel, kernel_names
 from .neighbors import NeighborList, find_neighbors, find_pairs
 from .particles import ParticleArray
+from .scene import Scene, lattice
+from .simulation import BlowUpError, Simulation
 
 __version__ = "0.1.0"
 
 
 def set_threads(n: int) -> None:
     """Use ``n`` OpenMP threads in the core (no effect in a build without OpenMP)."""
-    if not isinstance(n, int) or n < 1:
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
         raise ValueError(f"threads must be a positive integer, got {n!r}")
     _core.set_threads(n)
 
@@ -26,13 +34,19 @@ def have_openmp() -> bool:
 
 
 __all__ = [
+    "BlowUpError",
     "Kernel",
     "NeighborList",
     "ParticleArray",
+    "Scene",
+    "Simulation",
+    "cases",
     "find_neighbors",
     "find_pairs",
     "have_openmp",
     "kernel_names",
+    "lattice",
+    "schemes",
     "set_threads",
     "__version__",
 ]

@@ -1,0 +1,110 @@
+// System2D / System3D: the particle system with its neighbour lists and the scheme stages.
+// Each stage is one call that runs every particle loop in C++ with the GIL released.
+#include "common.hpp"
+#include "core/schemes/edac.hpp"
+#include "core/sph/integrators.hpp"
+
+namespace edacsph::bind {
+namespace {
+
+template <int D>
+Vec<D> to_vec(const std::vector<double>& v, const char* what) {
+  if (v.size() != D) throw InputError(std::string(what) + ": expected " + std::to_string(D) + " components");
+  Vec<D> out;
+  for (int a = 0; a < D; ++a) out[a] = v[a];
+  return out;
+}
+
+std::vector<ScalarVar> scalar_vars(const std::vector<std::array<std::string, 3>>& s) {
+  std::vector<ScalarVar> out;
+  for (const auto& t : s) out.push_back({t[0], t[1], t[2]});
+  return out;
+}
+
+py::array nl_array(const std::vector<Offset>& v) {
+  return py::array_t<Offset>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+py::array nl_array(const std::vector<PIndex>& v) {
+  return py::array_t<PIndex>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+template <int D>
+void export_system(py::module_& m, const char* name) {
+  using S = System<D>;
+  using PA = ParticleArray<D>;
+  using release = py::call_guard<py::gil_scoped_release>;
+  py::class_<S>(m, name)
+      .def(py::init([](std::shared_ptr<PA> fluid, std::shared_ptr<PA> wall, const std::vector<double>& lo,
+                       const std::vector<double>& hi, const std::vector<bool>& periodic, KernelKind kernel, double h) {
+             return std::make_unique<S>(std::move(fluid), std::move(wall), make_box<D>(lo, hi, periodic), kernel, h);
+           }),
+           py::arg("fluid"), py::arg("wall").none(true), py::arg("lo"), py::arg("hi"), py::arg("periodic"),
+           py::arg("kernel"), py::arg("h"), py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
+      .def_property_readonly("radius", &S::radius)
+      .def("update_neighbors", &S::update_neighbors, py::arg("reorder") = false, release())
+      .def("walls_changed", &S::walls_changed)
+      .def(
+          "number_density",
+          [](S& s, bool set_rho) { with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { s.number_density(k, set_rho); }); },
+          py::arg("set_rho"), release())
+      .def(
+          "wall_bc",
+          [](S& s, const std::vector<double>& g, bool clamp) {
+            const Vec<D> gv = to_vec<D>(g, "g");
+            with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { s.wall_bc(k, gv, clamp); });
+          },
+          py::arg("g"), py::arg("clamp_p"), release())
+      .def(
+          "edac_rates",
+          [](S& s, double c0, double nu, double nu_edac, double eta2, bool journal, const std::vector<double>& g) {
+            EdacParams<D> P;
+            P.c0 = c0;
+            P.nu = nu;
+            P.nu_edac = nu_edac;
+            P.eta2 = eta2;
+            P.journal = journal;
+            P.g = to_vec<D>(g, "g");
+            with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { edac_rates(s, k, P); });
+          },
+          py::arg("c0"), py::arg("nu"), py::arg("nu_edac"), py::arg("eta2"), py::arg("journal"), py::arg("g"), release())
+      .def(
+          "pec_predict",
+          [](S& s, double dt, const std::vector<std::array<std::string, 3>>& sc) {
+            pec_predict(s.fluid(), dt, scalar_vars(sc));
+          },
+          py::arg("dt"), py::arg("scalars"), release())
+      .def(
+          "pec_correct",
+          [](S& s, double dt, const std::vector<std::array<std::string, 3>>& sc) {
+            pec_correct(s.fluid(), dt, scalar_vars(sc));
+            s.wrap_fluid();
+          },
+          py::arg("dt"), py::arg("scalars"), release())
+      .def(
+          "first_non_finite",
+          [](const S& s, bool wall, const std::vector<std::string>& props) {
+            if (wall && !s.has_wall()) return std::pair<std::string, std::int64_t>{"", -1};
+            return first_non_finite(wall ? s.wall() : s.fluid(), props);
+          },
+          py::arg("wall"), py::arg("props"))
+      .def("neighbor_lists", [](const S& s) {
+        py::dict d;
+        auto put = [&](const char* k, const NeighborList& nl) {
+          d[k] = py::make_tuple(nl_array(nl.offsets), nl_array(nl.indices));
+        };
+        put("fluid-fluid", s.ff());
+        put("fluid-wall", s.fw());
+        put("wall-fluid", s.wf());
+        put("wall-wall", s.ww());
+        return d;
+      }, "Copies of the CSR lists (offsets, indices), for inspection and tests.");
+}
+
+}  // namespace
+
+void export_solver(py::module_& m) {
+  export_system<2>(m, "System2D");
+  export_system<3>(m, "System3D");
+}
+
+}  // namespace edacsph::bind

@@ -1,0 +1,83 @@
+// Time integration of the fluid, as particle-wise updates (no neighbours).
+//
+// PEC midpoint (predict-evaluate-correct, one rate evaluation per step, as PySPH's EDACStep):
+//   save:     q0 = q
+//   predict:  u = u0 + dt/2 a,  p = p0 + dt/2 p',  x = x0 + dt/2 u0      (a, p' from the last evaluation)
+//   evaluate: a, p' at the midpoint state
+//   correct:  x = x0 + dt u_mid,  u = u0 + dt a,  p = p0 + dt p'
+// Second order in dt for a fixed step. `scalars` names the extra evolved scalars (p for EDAC,
+// rho for WCSPH) with their rate property names.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "system.hpp"
+
+namespace edacsph {
+
+struct ScalarVar {
+  std::string value, rate, saved;
+};
+
+template <int D>
+void pec_predict(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& scalars) {
+  const auto x = f.positions();
+  const auto u = f.velocities();
+  const auto a = cols<D>(f, Names<D>::acc);
+  const auto x0 = mcols<D>(f, Names<D>::x0);
+  const auto u0 = mcols<D>(f, Names<D>::u0);
+  const double hdt = 0.5 * dt;
+  for_each_particle(f.size(), [&](std::size_t i) {
+    for (int d = 0; d < D; ++d) {
+      x0[d][i] = x[d][i];
+      u0[d][i] = u[d][i];
+      x[d][i] = x0[d][i] + hdt * u0[d][i];
+      u[d][i] = u0[d][i] + hdt * a[d][i];
+    }
+  });
+  for (const auto& s : scalars) {
+    double* v = f.data(s.value);
+    double* v0 = f.data(s.saved);
+    const double* r = f.data(s.rate);
+    for_each_particle(f.size(), [&](std::size_t i) {
+      v0[i] = v[i];
+      v[i] = v0[i] + hdt * r[i];
+    });
+  }
+}
+
+template <int D>
+void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& scalars) {
+  const auto x = f.positions();
+  const auto u = f.velocities();
+  const auto a = cols<D>(f, Names<D>::acc);
+  const auto x0 = cols<D>(f, Names<D>::x0);
+  const auto u0 = cols<D>(f, Names<D>::u0);
+  for_each_particle(f.size(), [&](std::size_t i) {
+    for (int d = 0; d < D; ++d) {
+      x[d][i] = x0[d][i] + dt * u[d][i];  // u is the midpoint velocity here
+      u[d][i] = u0[d][i] + dt * a[d][i];
+    }
+  });
+  for (const auto& s : scalars) {
+    double* v = f.data(s.value);
+    const double* v0 = f.data(s.saved);
+    const double* r = f.data(s.rate);
+    for_each_particle(f.size(), [&](std::size_t i) { v[i] = v0[i] + dt * r[i]; });
+  }
+}
+
+// First non-finite value among the named properties: (property, index), or ("", -1) if all finite.
+template <int D>
+std::pair<std::string, std::int64_t> first_non_finite(const ParticleArray<D>& pa, const std::vector<std::string>& props) {
+  for (const auto& name : props) {
+    const double* v = pa.data(name);
+    for (std::size_t i = 0; i < pa.size(); ++i)
+      if (!std::isfinite(v[i])) return {name, static_cast<std::int64_t>(i)};
+  }
+  return {"", -1};
+}
+
+}  // namespace edacsph

@@ -1,0 +1,174 @@
+// A fluid particle array and an optional wall array in a Box, with their neighbour lists.
+//
+// The system owns no physics: schemes (schemes/*.hpp) are stages that gather over the lists kept
+// here. Fluid particles are periodically re-sorted by cell so that neighbours sit close in memory.
+// Walls are fixed in space (they may carry a prescribed velocity), so their lists to each other are
+// built once.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "../cell_list.hpp"
+#include "../kernels.hpp"
+#include "../neighbors.hpp"
+#include "../equations/wall_adami.hpp"
+#include "../particles.hpp"
+#include "pair_loop.hpp"
+
+namespace edacsph {
+
+template <int D>
+struct Names {
+  static constexpr std::array<const char*, 3> acc{"au", "av", "aw"};
+  static constexpr std::array<const char*, 3> ghost{"ug", "vg", "wg"};
+  static constexpr std::array<const char*, 3> x0{"x0", "y0", "z0"};
+  static constexpr std::array<const char*, 3> u0{"u0", "v0", "w0"};
+};
+
+template <int D>
+std::array<const double*, D> cols(const ParticleArray<D>& pa, const std::array<const char*, 3>& names) {
+  std::array<const double*, D> c{};
+  for (int a = 0; a < D; ++a) c[a] = pa.data(names[a]);
+  return c;
+}
+template <int D>
+std::array<double*, D> mcols(ParticleArray<D>& pa, const std::array<const char*, 3>& names) {
+  std::array<double*, D> c{};
+  for (int a = 0; a < D; ++a) c[a] = pa.data(names[a]);
+  return c;
+}
+
+template <int D>
+class System {
+ public:
+  using PA = ParticleArray<D>;
+
+  System(std::shared_ptr<PA> fluid, std::shared_ptr<PA> wall, const Box<D>& box, KernelKind kernel, double h)
+      : fluid_(std::move(fluid)), wall_(std::move(wall)), box_(box), kernel_(kernel), h_(h) {
+    if (!fluid_) throw InputError("system: a fluid particle array is required");
+    if (!(h > 0.0) || !std::isfinite(h)) throw InputError("system: h must be a positive finite number");
+    radius_ = kernel_support_factor(kernel) * h;
+  }
+
+  PA& fluid() { return *fluid_; }
+  const PA& fluid() const { return *fluid_; }
+  bool has_wall() const { return wall_ && wall_->size() > 0; }
+  PA& wall() { return *wall_; }
+  const PA& wall() const { return *wall_; }
+  const Box<D>& box() const { return box_; }
+  KernelKind kernel() const { return kernel_; }
+  double h() const { return h_; }
+  double radius() const { return radius_; }
+
+  const NeighborList& ff() const { return ff_; }
+  const NeighborList& fw() const { return fw_; }
+  const NeighborList& wf() const { return wf_; }
+  const NeighborList& ww() const { return ww_; }
+
+  // Wrap fluid positions into the box on periodic axes.
+  void wrap_fluid() {
+    auto x = fluid_->positions();
+    const auto n = fluid_->size();
+    for (int a = 0; a < D; ++a) {
+      if (!box_.periodic[a]) continue;
+      for (std::size_t i = 0; i < n; ++i) x[a][i] = box_.wrap(x[a][i], a);
+    }
+  }
+
+  // Rebuild every neighbour list; with `reorder`, first sort the fluid by cell (all properties move).
+  void update_neighbors(bool reorder) {
+    wrap_fluid();
+    fcells_.build(box_, radius_, fluid_->cpositions(), fluid_->size());
+    if (reorder) {
+      fluid_->permute(fcells_.order().data(), fluid_->size());
+      fcells_.build(box_, radius_, fluid_->cpositions(), fluid_->size());
+    }
+    build_neighbor_list(fcells_, true, ff_);
+    if (has_wall()) {
+      if (!walls_built_) {
+        wcells_.build(box_, radius_, wall_->cpositions(), wall_->size());
+        build_neighbor_list(wcells_, true, ww_);
+        walls_built_ = true;
+      }
+      build_query_list(wcells_, fluid_->cpositions(), fluid_->size(), fw_);
+      build_query_list(fcells_, wall_->cpositions(), wall_->size(), wf_);
+    } else {
+      fw_ = NeighborList{};
+      fw_.offsets.assign(fluid_->size() + 1, 0);
+    }
+  }
+
+  // Wall particles moved or were replaced: rebuild their lists at the next update.
+  void walls_changed() { walls_built_ = false; }
+
+  // sigma = sum_j W_ij over fluid and walls, for fluid and (if any) wall particles; rho = m sigma for
+  // the fluid when `set_rho`. Wall density is left as it is.
+  template <class K>
+  void number_density(const K& kern, bool set_rho) {
+    auto& f = *fluid_;
+    const auto xf = f.cpositions();
+    double* sig = f.data("sigma");
+    double* rho = set_rho ? f.data("rho") : nullptr;
+    const double* m = f.data("m");
+    const bool walls = has_wall();
+    const auto xw = walls ? wall_->cpositions() : xf;
+    for_each_particle(f.size(), [&](std::size_t i) {
+      const Vec<D> xi = load<D>(xf, i);
+      double s = 0.0;
+      for_each_pair(box_, ff_, i, xi, xf, [&](const Pair<D>& q) { s += kern.W(q.r); });
+      if (walls) for_each_pair(box_, fw_, i, xi, xw, [&](const Pair<D>& q) { s += kern.W(q.r); });
+      sig[i] = s;
+      if (rho) rho[i] = m[i] * s;
+    });
+    if (!walls) return;
+    double* sw = wall_->data("sigma");
+    for_each_particle(wall_->size(), [&](std::size_t w) {
+      const Vec<D> xi = load<D>(xw, w);
+      double s = 0.0;
+      for_each_pair(box_, wf_, w, xi, xf, [&](const Pair<D>& q) { s += kern.W(q.r); });
+      for_each_pair(box_, ww_, w, xi, xw, [&](const Pair<D>& q) { s += kern.W(q.r); });
+      sw[w] = s;
+    });
+  }
+
+  // Adami 2012 wall pressure and ghost velocity (equations/wall_adami.hpp); clamp_p keeps p_w >= 0
+  // (free surfaces: a negative wall pressure would glue fluid to the wall).
+  template <class K>
+  void wall_bc(const K& kern, const Vec<D>& g, bool clamp_p) {
+    if (!has_wall()) return;
+    auto& f = *fluid_;
+    auto& w = *wall_;
+    const auto xf = f.cpositions();
+    const auto xw = w.cpositions();
+    const auto uf = cols<D>(f, PA::velocity_names);
+    const auto uw = cols<D>(w, PA::velocity_names);
+    const auto ug = mcols<D>(w, Names<D>::ghost);
+    const double* pf = f.data("p");
+    const double* rhof = f.data("rho");
+    double* pw = w.data("p");
+    for_each_particle(w.size(), [&](std::size_t k) {
+      const Vec<D> xk = load<D>(xw, k);
+      eq::WallSums<D> s;
+      for_each_pair(box_, wf_, k, xk, xf, [&](const Pair<D>& q) {
+        const auto j = static_cast<std::size_t>(q.j);
+        s.add(kern.W(q.r), pf[j], rhof[j], q.xij, load<D>(uf, j));
+      });
+      double p = eq::adami_pressure(s, g);
+      if (clamp_p && p < 0.0) p = 0.0;
+      pw[k] = p;
+      store<D>(ug, k, eq::adami_ghost_velocity(s, load<D>(uw, k)));
+    });
+  }
+
+ private:
+  std::shared_ptr<PA> fluid_, wall_;
+  Box<D> box_;
+  KernelKind kernel_;
+  double h_, radius_;
+  CellList<D> fcells_, wcells_;
+  NeighborList ff_, fw_, wf_, ww_;
+  bool walls_built_ = false;
+};
+
+}  // namespace edacsph

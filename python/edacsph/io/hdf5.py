@@ -1,0 +1,95 @@
+"""HDF5 snapshots: one file per output time, written atomically.
+
+Layout (see docs/output.md): root attributes ``t``, ``step``, ``dim``, ``scheme``, ``case``,
+``params`` (JSON), ``format_version``; one group per particle array (``fluid``, ``wall``) holding a
+1-D float64 dataset per property.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from pathlib import Path
+from typing import Any
+
+import h5py
+import numpy as np
+
+FORMAT_VERSION = 1
+_SNAP = re.compile(r"^(?P<case>.+)_(?P<step>\d{6,})\.h5$")
+
+
+def snapshot_name(case: str, step: int) -> str:
+    return f"{case}_{step:06d}.h5"
+
+
+def write_snapshot(path: str | os.PathLike, *, t: float, step: int, dim: int, scheme: str,
+                   case: str, params: dict[str, Any], arrays: dict[str, Any],
+                   extra_attrs: dict[str, Any] | None = None) -> Path:
+    """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
+    rename): a reader never sees a partial file under the final name."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        with h5py.File(tmp, "w") as f:
+            f.attrs["t"] = float(t)
+            f.attrs["step"] = int(step)
+            f.attrs["dim"] = int(dim)
+            f.attrs["scheme"] = str(scheme)
+            f.attrs["case"] = str(case)
+            f.attrs["params"] = json.dumps(params, sort_keys=True, default=_jsonable)
+            f.attrs["format_version"] = FORMAT_VERSION
+            for k, v in (extra_attrs or {}).items():
+                f.attrs[k] = v
+            for name, pa in arrays.items():
+                g = f.create_group(name)
+                for prop in pa.properties:
+                    g.create_dataset(prop, data=np.asarray(pa[prop], dtype=np.float64))
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path
+
+
+def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:
+    """Read a snapshot into a dict: attributes, ``params`` decoded, and ``arrays`` as
+    {name: {prop: ndarray}}."""
+    path = Path(path)
+    try:
+        f = h5py.File(path, "r")
+    except OSError as exc:
+        raise ValueError(f"{path}: not a readable HDF5 snapshot ({exc})") from None
+    with f:
+        out: dict[str, Any] = {k: _plain(v) for k, v in f.attrs.items()}
+        if "params" not in out or "t" not in out:
+            raise ValueError(f"{path}: not an edacsph snapshot (missing root attributes)")
+        out["params"] = json.loads(out["params"])
+        out["arrays"] = {
+            name: {k: np.asarray(ds) for k, ds in grp.items()} for name, grp in f.items()
+        }
+    return out
+
+
+def list_snapshots(directory: str | os.PathLike) -> list[Path]:
+    """Snapshot files in a run directory, in step order."""
+    d = Path(directory)
+    found = [(int(m["step"]), p) for p in d.iterdir() if (m := _SNAP.match(p.name))]
+    return [p for _, p in sorted(found)]
+
+
+def _plain(v: Any) -> Any:
+    if isinstance(v, bytes):
+        return v.decode()
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+def _jsonable(v: Any) -> Any:
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    raise TypeError(f"cannot store {type(v).__name__} in params")

@@ -1,0 +1,84 @@
+"""What every scheme provides: its properties, parameters, time step and its stages."""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from typing import Any
+
+from ..kernels import Kernel
+
+
+class Scheme(ABC):
+    """A scheme turns a scene into stages run on the C++ system.
+
+    Subclasses set ``name``, declare the particle properties they use (only those are allocated),
+    and implement :meth:`configure` (derive parameters from the scene), :meth:`evaluate` (the
+    rate stages) and :meth:`step` (one time step).
+    """
+
+    name: str = ""
+    #: integer-like options that a user may pass by name, with their defaults
+    options: dict[str, Any] = {}
+
+    def __init__(self, kernel: str = "quintic", hdx: float = 1.0, c0: float | None = None,
+                 c0_factor: float = 10.0) -> None:
+        self.kernel = Kernel(kernel, 2)
+        if not (math.isfinite(hdx) and hdx > 0):
+            raise ValueError(f"hdx (h/dx) must be a positive number, got {hdx!r}")
+        if c0 is not None and not (math.isfinite(c0) and c0 > 0):
+            raise ValueError(f"c0 must be a positive number, got {c0!r}")
+        if not (math.isfinite(c0_factor) and c0_factor > 0):
+            raise ValueError(f"c0_factor must be a positive number, got {c0_factor!r}")
+        self.hdx = float(hdx)
+        self.c0_user = c0
+        self.c0_factor = float(c0_factor)
+        self.p: dict[str, Any] = {}
+
+    # -- declared by subclasses ---------------------------------------------------------------
+    @abstractmethod
+    def fluid_properties(self, dim: int) -> dict[str, float]:
+        """Properties (name -> initial value) the fluid needs beyond x, u and those a scene sets."""
+
+    @abstractmethod
+    def wall_properties(self, dim: int) -> dict[str, float]:
+        """Properties the walls need."""
+
+    def wall_layers(self) -> int:
+        """Wall rows needed to cover the kernel support at spacing dx."""
+        return int(math.ceil(self.kernel.support_factor * self.hdx - 1e-9))
+
+    def configure(self, scene: Any) -> dict[str, Any]:
+        """Derive numerical parameters from the scene; returns them (stored in ``self.p``)."""
+        P = scene.params
+        h = self.hdx * scene.dx
+        c0 = self.c0_user if self.c0_user is not None else self.c0_factor * P["U"]
+        self.p = dict(h=h, dx=scene.dx, c0=c0, rho0=P["rho0"], nu=P["nu"], g=list(P["g"]),
+                      kernel=self.kernel.name, hdx=self.hdx, eta2=0.01 * h * h)
+        return self.p
+
+    def stable_dt(self, scene: Any) -> float:
+        """min(0.25 h/(c0 + U), 0.125 h^2/nu, 0.25 sqrt(h/|g|)) (CFL, viscous, body force)."""
+        h, c0 = self.p["h"], self.p["c0"]
+        dt = 0.25 * h / (c0 + scene.params["U"])
+        if self.p["nu"] > 0:
+            dt = min(dt, 0.125 * h * h / self.p["nu"])
+        gmag = math.sqrt(sum(v * v for v in self.p["g"]))
+        if gmag > 0:
+            dt = min(dt, 0.25 * math.sqrt(h / gmag))
+        return dt
+
+    def check_scene(self, scene: Any) -> None:
+        """Raise ValueError if this scheme cannot serve the scene (default: anything goes)."""
+
+    @abstractmethod
+    def evaluate(self, system: Any, t: float) -> None:
+        """Compute every rate at the current state (neighbour lists are up to date)."""
+
+    @abstractmethod
+    def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
+        """Advance the fluid by dt from time t."""
+
+    def evolved(self) -> list[str]:
+        """Fluid properties checked for NaN every step."""
+        return ["x", "y", "u", "v", "p"]

@@ -1,0 +1,79 @@
+"""Entropically Damped Artificial Compressibility SPH (Ramachandran & Puri 2019).
+
+Density is not evolved; pressure is, by dp/dt = -rho c_s^2 div u + nu_edac lap p with
+nu_edac = alpha h c_s / 8. Momentum: pressure gradient, laminar viscosity and a body force; walls
+by Adami, Hu & Adams (2012). Time integration: PEC midpoint, one evaluation per step.
+
+Two forms (``form=``):
+
+``journal`` (default)
+    The published version, as the reference implementation does it: number density
+    sigma = sum W with volumes V = 1/sigma and rho = m sigma as weights, inter-particle averaged
+    pressure gradient and viscosity, pressure rate with rho_i/rho_j.
+``seed``
+    The preprint: rho = rho0 held constant, Monaghan's symmetric pressure gradient, Morris
+    viscosity, and the Laplacian diffusion of p.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from .base import Scheme
+
+FORMS = ("journal", "seed")
+
+
+class EDAC(Scheme):
+    name = "edac"
+
+    def __init__(self, form: str = "journal", alpha: float = 0.5, kernel: str = "quintic",
+                 hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0,
+                 clamp_wall_pressure: bool = False) -> None:
+        super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor)
+        if form not in FORMS:
+            raise ValueError(f"unknown EDAC form {form!r}; choose one of {', '.join(FORMS)}")
+        if not (math.isfinite(alpha) and alpha >= 0):
+            raise ValueError(f"alpha (EDAC) must be a non-negative number, got {alpha!r}")
+        self.form = form
+        self.alpha = float(alpha)
+        self.clamp = bool(clamp_wall_pressure)
+
+    def fluid_properties(self, dim: int) -> dict[str, float]:
+        props = dict(p=0.0, ap=0.0, p0=0.0)
+        props.update({k: 0.0 for k in ("au", "av", "aw")[:dim]})
+        props.update({k: 0.0 for k in ("x0", "y0", "z0")[:dim]})
+        props.update({k: 0.0 for k in ("u0", "v0", "w0")[:dim]})
+        if self.form == "journal":
+            props["sigma"] = 0.0
+        return props
+
+    def wall_properties(self, dim: int) -> dict[str, float]:
+        props = dict(p=0.0)
+        props.update({k: 0.0 for k in ("ug", "vg", "wg")[:dim]})
+        if self.form == "journal":
+            props["sigma"] = 0.0
+        return props
+
+    def configure(self, scene: Any) -> dict[str, Any]:
+        p = super().configure(scene)
+        p.update(form=self.form, alpha=self.alpha, clamp_wall_pressure=self.clamp,
+                 nu_edac=self.alpha * p["h"] * p["c0"] / 8.0)
+        return p
+
+    def evaluate(self, system: Any, t: float) -> None:
+        p = self.p
+        journal = self.form == "journal"
+        if journal:
+            system.number_density(set_rho=True)
+        system.wall_bc(p["g"], self.clamp)
+        system.edac_rates(p["c0"], p["nu"], p["nu_edac"], p["eta2"], journal, p["g"])
+
+    _SCALARS = [("p", "ap", "p0")]
+
+    def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
+        system.pec_predict(dt, self._SCALARS)
+        system.update_neighbors(reorder)
+        self.evaluate(system, t + 0.5 * dt)
+        system.pec_correct(dt, self._SCALARS)

@@ -1,0 +1,213 @@
+"""The run loop: set up a scene with a scheme, step it in C++, write snapshots, guard blow-ups."""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from . import schemes as _schemes
+from .io.hdf5 import snapshot_name, write_snapshot
+from .scene import Scene
+
+
+class BlowUpError(RuntimeError):
+    """The run became invalid (NaN, escaped particle, ...); the message names step, time and what."""
+
+
+@dataclass
+class RunInfo:
+    steps: int = 0
+    t: float = 0.0
+    dt: float = 0.0
+    wall_time: float = 0.0
+    snapshots: list[Path] = field(default_factory=list)
+
+    @property
+    def particle_steps_per_second(self) -> float:
+        return self.particle_steps / self.wall_time if self.wall_time > 0 else float("nan")
+
+    particle_steps: int = 0
+
+
+class Simulation:
+    """Run a scene with a scheme.
+
+    >>> from edacsph import Simulation, cases
+    >>> scene = cases.get("taylor_green").make(nx=32)
+    >>> sim = Simulation(scene, "edac", tf=0.1)
+    >>> info = sim.run()
+    >>> scene.fluid.u      # the fields, as NumPy views
+
+    Parameters
+    ----------
+    scene : the particles and parameters
+    scheme : a scheme name (``"edac"``) or a :class:`~edacsph.schemes.Scheme`
+    tf : final time; the last step lands on it exactly
+    dt : fixed time step (default: the scheme's stable step)
+    output_dir : write snapshots there (t = 0, every ``pfreq`` steps, and the end)
+    max_steps : stop after this many steps even before ``tf``
+    reorder_every : sort the fluid by cell every this many steps (memory locality)
+    """
+
+    def __init__(self, scene: Scene, scheme: Any = "edac", *, tf: float, dt: float | None = None,
+                 output_dir: str | Path | None = None, pfreq: int = 100,
+                 max_steps: int | None = None, threads: int | None = None,
+                 reorder_every: int = 25, quiet: bool = True, **scheme_options: Any) -> None:
+        self.scene = scene
+        self.scheme = _schemes.get(scheme, **scheme_options)
+        if not (isinstance(tf, (int, float)) and math.isfinite(tf) and tf >= 0):
+            raise ValueError(f"tf must be a non-negative finite number, got {tf!r}")
+        if not isinstance(pfreq, int) or pfreq < 1:
+            raise ValueError(f"pfreq must be a positive integer, got {pfreq!r}")
+        if max_steps is not None and (not isinstance(max_steps, int) or max_steps < 0):
+            raise ValueError(f"max_steps must be a non-negative integer, got {max_steps!r}")
+        if threads is not None:
+            if not isinstance(threads, int) or threads < 1:
+                raise ValueError(f"threads must be a positive integer, got {threads!r}")
+            _core.set_threads(threads)
+        self.tf = float(tf)
+        self.pfreq = pfreq
+        self.max_steps = max_steps
+        self.reorder_every = max(int(reorder_every), 1)
+        self.quiet = quiet
+        self.output_dir = Path(output_dir) if output_dir is not None else None
+        self.t = 0.0
+        self.step_count = 0
+        self.scheme.check_scene(scene)
+        self.params = self.scheme.configure(scene)
+        self.dt = self.scheme.stable_dt(scene) if dt is None else float(dt)
+        if not (math.isfinite(self.dt) and self.dt > 0):
+            raise ValueError(f"dt must be a positive finite number, got {dt!r}")
+        self.params["dt"] = self.dt
+        self._allocate()
+        scene.check_particles()
+        self.system = self._build_system()
+        self.info = RunInfo(dt=self.dt)
+        if self.output_dir is not None:
+            self._prepare_output()
+        self.system.update_neighbors(True)
+        self.scheme.evaluate(self.system, self.t)
+
+    # -- set-up --------------------------------------------------------------------------------
+    def _allocate(self) -> None:
+        dim = self.scene.dim
+        for name, val in self.scheme.fluid_properties(dim).items():
+            if name not in self.scene.fluid:
+                self.scene.fluid.add_property(name, val)
+        if self.scene.wall is not None:
+            for name, val in self.scheme.wall_properties(dim).items():
+                if name not in self.scene.wall:
+                    self.scene.wall.add_property(name, val)
+        for pa in self.scene.arrays().values():
+            for name in ("m", "rho"):
+                if name not in pa:
+                    raise ValueError(f"{pa.name}: the scene must set property {name!r}")
+                if not (pa[name] > 0).all():
+                    i = int(np.argmin(pa[name] > 0))
+                    raise ValueError(f"{pa.name} particle {i}: {name} must be positive, got {pa[name][i]}")
+
+    def _build_system(self) -> Any:
+        sc = self.scene
+        cls = _core.System2D if sc.dim == 2 else _core.System3D
+        wall = sc.wall.core if sc.wall is not None and len(sc.wall) else None
+        radius = self.scheme.kernel.radius(self.params["h"])
+        for a, per in enumerate(sc.periodic):
+            length = sc.hi[a] - sc.lo[a]
+            if per and radius > 0.5 * length:
+                raise ValueError(
+                    f"the kernel support {radius:.4g} is too large for the periodic axis "
+                    f"{'xyz'[a]} of length {length:.4g} (it must be at most half of it)"
+                )
+        return cls(sc.fluid.core, wall, list(sc.lo), list(sc.hi), sc.periodic,
+                   self.scheme.kernel.kind, self.params["h"])
+
+    def _prepare_output(self) -> None:
+        d = self.output_dir
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+            probe = d / ".edacsph-write-test"
+            probe.write_bytes(b"x")
+            probe.unlink()
+        except OSError as exc:
+            raise ValueError(f"output directory {d} is not writable: {exc}") from None
+
+    # -- output --------------------------------------------------------------------------------
+    def all_params(self) -> dict[str, Any]:
+        out = {k: v for k, v in self.scene.params.items()}
+        out.update(self.params)
+        return out
+
+    def write(self) -> Path | None:
+        if self.output_dir is None:
+            return None
+        path = self.output_dir / snapshot_name(self.scene.case, self.step_count)
+        write_snapshot(path, t=self.t, step=self.step_count, dim=self.scene.dim,
+                       scheme=self.scheme.name, case=self.scene.case, params=self.all_params(),
+                       arrays=self.scene.arrays())
+        self.info.snapshots.append(path)
+        return path
+
+    # -- the loop ------------------------------------------------------------------------------
+    def _check(self) -> None:
+        """Stop with a message naming step, time and quantity when the state is invalid."""
+        props = [p for p in self.scheme.evolved() if p in self.scene.fluid]
+        name, idx = self.system.first_non_finite(False, props)
+        if idx >= 0:
+            raise BlowUpError(
+                f"blow-up at step {self.step_count}, t = {self.t:.6g}: fluid particle {idx} has "
+                f"non-finite {name}"
+            )
+        sc = self.scene
+        for a, ax in enumerate("xyz"[: sc.dim]):
+            if sc.periodic[a]:
+                continue
+            x = sc.fluid[ax]
+            out = (x < sc.lo[a]) | (x > sc.hi[a])
+            if out.any():
+                i = int(np.argmax(out))
+                raise BlowUpError(
+                    f"blow-up at step {self.step_count}, t = {self.t:.6g}: fluid particle {i} "
+                    f"escaped the domain along {ax} ({x[i]:.6g} not in [{sc.lo[a]:.6g}, "
+                    f"{sc.hi[a]:.6g}])"
+                )
+
+    def run(self) -> RunInfo:
+        """Advance to ``tf`` (or ``max_steps``); returns timing and the snapshots written."""
+        n = len(self.scene.fluid)
+        if self.step_count == 0:
+            self.write()
+        t_start = time.perf_counter()
+        steps_done = 0
+        last_log = t_start
+        try:
+            while self.t < self.tf * (1 - 1e-12):
+                if self.max_steps is not None and self.step_count >= self.max_steps:
+                    break
+                dt = min(self.dt, self.tf - self.t)
+                reorder = self.step_count % self.reorder_every == 0
+                self.scheme.step(self.system, dt, self.t, reorder)
+                self.step_count += 1
+                steps_done += 1
+                self.t = self.t + dt
+                self._check()
+                if self.step_count % self.pfreq == 0:
+                    self.write()
+                if not self.quiet and time.perf_counter() - last_log > 2.0:
+                    last_log = time.perf_counter()
+                    print(f"  step {self.step_count}  t = {self.t:.5g} / {self.tf:.5g}",
+                          file=sys.stderr)
+        finally:
+            self.info.wall_time += time.perf_counter() - t_start
+            self.info.steps = self.step_count
+            self.info.t = self.t
+            self.info.particle_steps += steps_done * n
+        if self.step_count % self.pfreq != 0:
+            self.write()
+        return self.info
