@@ -2,6 +2,7 @@
 // Each stage is one call that runs every particle loop in C++ with the GIL released.
 #include "common.hpp"
 #include "core/schemes/edac.hpp"
+#include "core/schemes/transport_velocity.hpp"
 #include "core/sph/integrators.hpp"
 
 namespace edacsph::bind {
@@ -67,6 +68,38 @@ void export_system(py::module_& m, const char* name) {
             with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { edac_rates(s, k, P); });
           },
           py::arg("c0"), py::arg("nu"), py::arg("nu_edac"), py::arg("eta2"), py::arg("journal"), py::arg("g"), release())
+      .def("average_pressure", [](S& s) { average_pressure(s); }, release())
+      .def(
+          "tv_rates",
+          [](S& s, double c0, double nu, double nu_edac, double eta2, double pb, bool subtract_average, bool edac,
+             const std::vector<double>& g) {
+            TvParams<D> P;
+            P.c0 = c0;
+            P.nu = nu;
+            P.nu_edac = nu_edac;
+            P.eta2 = eta2;
+            P.pb = pb;
+            P.subtract_average = subtract_average;
+            P.edac = edac;
+            P.g = to_vec<D>(g, "g");
+            with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { tv_rates(s, k, P); });
+          },
+          py::arg("c0"), py::arg("nu"), py::arg("nu_edac"), py::arg("eta2"), py::arg("pb"), py::arg("subtract_average"),
+          py::arg("edac"), py::arg("g"), release())
+      .def(
+          "pec_tv_step",
+          [](S& s, double dt, const std::vector<std::array<std::string, 3>>& sc, bool predict) {
+            pec_tv_step(s.fluid(), dt, scalar_vars(sc), predict);
+            if (!predict) s.wrap_fluid();
+          },
+          py::arg("dt"), py::arg("scalars"), py::arg("predict"), release())
+      .def(
+          "kdk_tv_step",
+          [](S& s, double dt, bool first) {
+            kdk_tv_step(s.fluid(), dt, first);
+            if (first) s.wrap_fluid();
+          },
+          py::arg("dt"), py::arg("first"), release())
       .def(
           "pec_predict",
           [](S& s, double dt, const std::vector<std::array<std::string, 3>>& sc) {

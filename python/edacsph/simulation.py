@@ -92,6 +92,7 @@ class Simulation:
         self.info = RunInfo(dt=self.dt)
         if self.output_dir is not None:
             self._prepare_output()
+        self.scheme.init_state(scene)
         self.system.update_neighbors(True)
         self.scheme.evaluate(self.system, self.t)
 

@@ -81,3 +81,65 @@ std::pair<std::string, std::int64_t> first_non_finite(const ParticleArray<D>& pa
 }
 
 }  // namespace edacsph
+
+namespace edacsph {
+
+// PEC midpoint with a transport velocity u^ (the EDAC-TV stepper of the reference implementation):
+//   predict:  u = u0 + dt/2 a,  u^ = u + dt/2 a^,  x = x0 + dt/2 u^,  scalars as pec_predict
+//   correct:  u = u0 + dt a,    u^ = u + dt a^,    x = x0 + dt u^
+template <int D>
+void pec_tv_step(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& scalars, bool predict) {
+  const auto x = f.positions();
+  const auto u = f.velocities();
+  const auto a = cols<D>(f, Names<D>::acc);
+  const auto ah = cols<D>(f, std::array<const char*, 3>{"auhat", "avhat", "awhat"});
+  const auto uh = mcols<D>(f, std::array<const char*, 3>{"uhat", "vhat", "what"});
+  const auto x0 = mcols<D>(f, Names<D>::x0);
+  const auto u0 = mcols<D>(f, Names<D>::u0);
+  const double s = predict ? 0.5 * dt : dt;
+  for_each_particle(f.size(), [&](std::size_t i) {
+    for (int d = 0; d < D; ++d) {
+      if (predict) {
+        x0[d][i] = x[d][i];
+        u0[d][i] = u[d][i];
+      }
+      u[d][i] = u0[d][i] + s * a[d][i];
+      uh[d][i] = u[d][i] + s * ah[d][i];
+      x[d][i] = x0[d][i] + s * uh[d][i];
+    }
+  });
+  for (const auto& sv : scalars) {
+    double* v = f.data(sv.value);
+    double* v0 = f.data(sv.saved);
+    const double* r = f.data(sv.rate);
+    for_each_particle(f.size(), [&](std::size_t i) {
+      if (predict) v0[i] = v[i];
+      v[i] = v0[i] + s * r[i];
+    });
+  }
+}
+
+// Kick-drift-kick with transport velocity (Adami, Hu & Adams 2013, eqs. 14-17), two halves around
+// one evaluation at the new positions:
+//   first:  u = u + dt/2 a,  u^ = u + dt/2 a^,  x = x + dt u^      (then evaluate a, a^)
+//   second: u = u + dt/2 a
+template <int D>
+void kdk_tv_step(ParticleArray<D>& f, double dt, bool first) {
+  const auto x = f.positions();
+  const auto u = f.velocities();
+  const auto a = cols<D>(f, Names<D>::acc);
+  const auto ah = cols<D>(f, std::array<const char*, 3>{"auhat", "avhat", "awhat"});
+  const auto uh = mcols<D>(f, std::array<const char*, 3>{"uhat", "vhat", "what"});
+  const double hdt = 0.5 * dt;
+  for_each_particle(f.size(), [&](std::size_t i) {
+    for (int d = 0; d < D; ++d) {
+      u[d][i] += hdt * a[d][i];
+      if (first) {
+        uh[d][i] = u[d][i] + hdt * ah[d][i];
+        x[d][i] += dt * uh[d][i];
+      }
+    }
+  });
+}
+
+}  // namespace edacsph

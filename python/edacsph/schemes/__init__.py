@@ -5,9 +5,9 @@ from __future__ import annotations
 from typing import Any
 
 from .base import Scheme
-from .edac import EDAC
+from .edac import EDAC, EDACTV
 
-SCHEMES: dict[str, type[Scheme]] = {"edac": EDAC}
+SCHEMES: dict[str, type[Scheme]] = {"edac": EDAC, "edac-tv": EDACTV}
 
 
 def get(name: str | Scheme, **options: Any) -> Scheme:
@@ -23,4 +23,4 @@ def names() -> list[str]:
     return list(SCHEMES)
 
 
-__all__ = ["EDAC", "SCHEMES", "Scheme", "get", "names"]
+__all__ = ["EDAC", "EDACTV", "SCHEMES", "Scheme", "get", "names"]

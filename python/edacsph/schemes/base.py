@@ -68,6 +68,9 @@ class Scheme(ABC):
             dt = min(dt, 0.25 * math.sqrt(h / gmag))
         return dt
 
+    def init_state(self, scene: Any) -> None:
+        """Set scheme state that a fresh run starts from (e.g. transport velocity = velocity)."""
+
     def check_scene(self, scene: Any) -> None:
         """Raise ValueError if this scheme cannot serve the scene (default: anything goes)."""
 

@@ -77,3 +77,54 @@ class EDAC(Scheme):
         system.update_neighbors(reorder)
         self.evaluate(system, t + 0.5 * dt)
         system.pec_correct(dt, self._SCALARS)
+
+
+class EDACTV(EDAC):
+    """EDAC with transport velocity, for internal flows (Ramachandran & Puri 2019, section 3.2).
+
+    Particles move with a transport velocity driven by a background pressure
+    ``p_b = pb_factor * rho0 c_s^2``; the momentum equation gains the artificial stress term and
+    subtracts the local average pressure. The pressure evolution is EDAC's, unchanged. Journal form
+    only (number density, inter-particle averages). Not for free surfaces.
+    """
+
+    name = "edac-tv"
+
+    def __init__(self, pb_factor: float = 1.0, alpha: float = 0.5, kernel: str = "quintic",
+                 hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0) -> None:
+        super().__init__(form="journal", alpha=alpha, kernel=kernel, hdx=hdx, c0=c0,
+                         c0_factor=c0_factor)
+        if not (math.isfinite(pb_factor) and pb_factor >= 0):
+            raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")
+        self.pb_factor = float(pb_factor)
+
+    def fluid_properties(self, dim: int) -> dict[str, float]:
+        props = super().fluid_properties(dim)
+        props.update({k: 0.0 for k in ("uhat", "vhat", "what")[:dim]})
+        props.update({k: 0.0 for k in ("auhat", "avhat", "awhat")[:dim]})
+        props["pavg"] = 0.0
+        return props
+
+    def configure(self, scene: Any) -> dict[str, Any]:
+        p = super().configure(scene)
+        p["pb"] = self.pb_factor * p["rho0"] * p["c0"] ** 2
+        p["pb_factor"] = self.pb_factor
+        return p
+
+    def init_state(self, scene: Any) -> None:
+        f = scene.fluid
+        for v, vh in zip(("u", "v", "w")[: scene.dim], ("uhat", "vhat", "what")):
+            f[vh] = f[v]
+
+    def evaluate(self, system: Any, t: float) -> None:
+        p = self.p
+        system.number_density(set_rho=True)
+        system.wall_bc(p["g"], False)
+        system.average_pressure()
+        system.tv_rates(p["c0"], p["nu"], p["nu_edac"], p["eta2"], p["pb"], True, True, p["g"])
+
+    def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
+        system.pec_tv_step(dt, self._SCALARS, True)
+        system.update_neighbors(reorder)
+        self.evaluate(system, t + 0.5 * dt)
+        system.pec_tv_step(dt, self._SCALARS, False)
