@@ -1,10 +1,160 @@
-"""The ``edacsph`` command line."""
+"""The ``edacsph`` command line: ``edacsph run CASE ...``, ``edacsph cases``, ``edacsph demo``.
+
+Flags follow PySPH's names where they exist (--nx, --re, --tf, -d, --pfreq, --max-steps, -q).
+A failed run exits non-zero with a one-line message on stderr.
+"""
 
 from __future__ import annotations
 
 import argparse
+import inspect
+import json
 import sys
 import time
+from typing import Any
+
+EXIT_BAD_INPUT = 2
+EXIT_BLOWUP = 3
+
+
+def _positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return v
+
+
+def _nonneg_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return v
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+    if not (v > 0 and v < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a positive finite number, got {text!r}")
+    return v
+
+
+def _nonneg_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}") from None
+    if not (v >= 0 and v < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="edacsph", description="EDAC-SPH solver with a C++ core.")
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    run = sub.add_parser("run", help="run a built-in case", description="Run a built-in case.")
+    run.add_argument("case", help="case name (see 'edacsph cases')")
+    run.add_argument("--scheme", help="scheme name (default: the case's own)")
+    run.add_argument("--nx", type=_positive_int, help="particles across the reference length")
+    run.add_argument("--re", type=_positive_float, help="Reynolds number")
+    run.add_argument("--tf", type=_nonneg_float, help="final time")
+    run.add_argument("--dt", type=_positive_float, help="fixed time step (default: stable step)")
+    run.add_argument("-d", "--directory", dest="directory", help="output directory "
+                     "(default: CASE_output)")
+    run.add_argument("--pfreq", type=_positive_int, default=100, help="snapshot every N steps")
+    run.add_argument("--max-steps", dest="max_steps", type=_nonneg_int, help="stop after N steps")
+    run.add_argument("--threads", type=_positive_int, help="OpenMP threads")
+    run.add_argument("--kernel", help="kernel: cubic, quintic, wendland2, wendland4")
+    run.add_argument("--hdx", type=_positive_float, help="h/dx")
+    run.add_argument("--c0", type=_positive_float, help="artificial sound speed (default 10 U)")
+    run.add_argument("--alpha", type=_nonneg_float, help="EDAC alpha (nu_edac = alpha h c0/8)")
+    run.add_argument("--form", choices=["journal", "seed"], help="EDAC form")
+    run.add_argument("--perturb", type=_nonneg_float, help="random lattice perturbation / dx")
+    run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    run.set_defaults(func=_run)
+
+    cases = sub.add_parser("cases", help="list the cases with their defaults")
+    cases.set_defaults(func=_cases)
+
+    demo = sub.add_parser("demo", help="time a neighbour search on random points")
+    demo.add_argument("-n", type=_positive_int, default=100_000, help="number of points")
+    demo.add_argument("--seed", type=int, default=0)
+    demo.add_argument("--threads", type=_positive_int, default=2)
+    demo.set_defaults(func=_demo)
+    return ap
+
+
+def _scheme_options(args: argparse.Namespace, scheme_cls: Any) -> dict[str, Any]:
+    wanted = dict(kernel=args.kernel, hdx=args.hdx, c0=args.c0, alpha=args.alpha, form=args.form)
+    accepted = inspect.signature(scheme_cls.__init__).parameters
+    out = {}
+    for k, v in wanted.items():
+        if v is None:
+            continue
+        if k not in accepted:
+            raise ValueError(f"scheme {scheme_cls.name!r} has no option --{k}")
+        out[k] = v
+    return out
+
+
+def _run(args: argparse.Namespace) -> int:
+    from . import cases, schemes
+    from .simulation import Simulation
+
+    case = cases.get(args.case)
+    scheme_name = args.scheme or case.DEFAULT_SCHEME
+    if scheme_name not in schemes.SCHEMES:
+        raise ValueError(f"unknown scheme {scheme_name!r}; choose one of {', '.join(schemes.SCHEMES)}")
+    scheme = schemes.get(scheme_name, **_scheme_options(args, schemes.SCHEMES[scheme_name]))
+    make_args: dict[str, Any] = {}
+    accepted = inspect.signature(case.make).parameters
+    for flag, key in (("nx", "nx"), ("re", "re"), ("perturb", "perturb")):
+        v = getattr(args, flag)
+        if v is None:
+            continue
+        if key not in accepted:
+            raise ValueError(f"case {case.NAME!r} has no option --{flag}")
+        make_args[key] = v
+    if "layers" in accepted:
+        make_args["layers"] = scheme.wall_layers()
+    scene = case.make(**make_args)
+    tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
+    outdir = args.directory or f"{case.NAME}_output"
+    sim = Simulation(scene, scheme, tf=tf, dt=args.dt, output_dir=outdir, pfreq=args.pfreq,
+                     max_steps=args.max_steps, threads=args.threads, quiet=args.quiet)
+    if not args.quiet:
+        print(f"edacsph: {case.NAME} with {scheme.name}: {len(scene.fluid)} fluid particles, "
+              f"{0 if scene.wall is None else len(scene.wall)} wall particles, dt = {sim.dt:.4g}, "
+              f"tf = {tf:g}, output in {outdir}/")
+    info = sim.run()
+    if not args.quiet:
+        errs = case.errors(scene, sim.t) if hasattr(case, "errors") else {}
+        print(f"edacsph: done: {info.steps} steps to t = {info.t:.6g} in {info.wall_time:.2f} s "
+              f"({info.particle_steps_per_second / 1e6:.3g} M particle-steps/s), "
+              f"{len(info.snapshots)} snapshots")
+        if errs:
+            print("edacsph: errors against the reference: "
+                  + ", ".join(f"{k} = {v:.4g}" for k, v in errs.items()))
+    return 0
+
+
+def _cases(args: argparse.Namespace) -> int:
+    from . import cases
+
+    for name in cases.names():
+        c = cases.get(name)
+        print(f"{name:14s} {c.DESCRIPTION}")
+        print(f"{'':14s} default scheme: {c.DEFAULT_SCHEME}; defaults: {json.dumps(c.DEFAULTS)}")
+    return 0
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -24,24 +174,21 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="edacsph", description="EDAC-SPH solver with a C++ core.")
-    sub = ap.add_subparsers(dest="command", required=True)
-    demo = sub.add_parser("demo", help="time a neighbour search on random points")
-    demo.add_argument("-n", type=int, default=100_000, help="number of points")
-    demo.add_argument("--seed", type=int, default=0)
-    demo.add_argument("--threads", type=int, default=2)
-    demo.set_defaults(func=_demo)
-    return ap
-
-
 def main(argv: list[str] | None = None) -> int:
+    from .simulation import BlowUpError
+
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except BlowUpError as exc:
+        print(f"edacsph: run failed: {exc}", file=sys.stderr)
+        return EXIT_BLOWUP
     except ValueError as exc:
         print(f"edacsph: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("edacsph: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -193,7 +193,13 @@ class Simulation:
                     break
                 dt = min(self.dt, self.tf - self.t)
                 reorder = self.step_count % self.reorder_every == 0
-                self.scheme.step(self.system, dt, self.t, reorder)
+                try:
+                    self.scheme.step(self.system, dt, self.t, reorder)
+                except ValueError as exc:  # the core refused the state mid-step (NaN, escape)
+                    raise BlowUpError(
+                        f"blow-up at step {self.step_count + 1}, t = {self.t + dt:.6g}: "
+                        f"fluid {exc}"
+                    ) from None
                 self.step_count += 1
                 steps_done += 1
                 self.t = self.t + dt

@@ -14,6 +14,7 @@ from ._channel import fluid_error, make_channel
 
 NAME = "couette"
 DESCRIPTION = "shear flow between a fixed and a moving plate, from rest, start-up series solution"
+DEFAULT_SCHEME = "edac"
 DEFAULTS = dict(nx=20, re=0.0125, nu=0.01, L=1.0, rho0=1.0, tf=100.0, strip=0.4)
 
 

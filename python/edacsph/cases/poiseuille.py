@@ -15,6 +15,7 @@ from ._channel import fluid_error, make_channel
 
 NAME = "poiseuille"
 DESCRIPTION = "body-force-driven channel flow from rest, periodic strip, start-up series solution"
+DEFAULT_SCHEME = "edac"
 DEFAULTS = dict(nx=20, re=0.0125, nu=0.01, L=1.0, rho0=1.0, tf=100.0, strip=0.4)
 
 

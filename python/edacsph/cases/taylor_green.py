@@ -13,6 +13,7 @@ from ..scene import Scene, lattice
 
 NAME = "taylor_green"
 DESCRIPTION = "Taylor-Green vortex, periodic unit square, exact decaying solution"
+DEFAULT_SCHEME = "edac-tv"
 DEFAULTS = dict(nx=50, re=100.0, U=1.0, L=1.0, rho0=1.0, tf=2.0, perturb=0.0, seed=1)
 
 

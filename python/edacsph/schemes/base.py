@@ -22,7 +22,7 @@ class Scheme(ABC):
     options: dict[str, Any] = {}
 
     def __init__(self, kernel: str = "quintic", hdx: float = 1.0, c0: float | None = None,
-                 c0_factor: float = 10.0) -> None:
+                 c0_factor: float = 10.0, eta: float = 0.01) -> None:
         self.kernel = Kernel(kernel, 2)
         if not (math.isfinite(hdx) and hdx > 0):
             raise ValueError(f"hdx (h/dx) must be a positive number, got {hdx!r}")
@@ -30,6 +30,9 @@ class Scheme(ABC):
             raise ValueError(f"c0 must be a positive number, got {c0!r}")
         if not (math.isfinite(c0_factor) and c0_factor > 0):
             raise ValueError(f"c0_factor must be a positive number, got {c0_factor!r}")
+        if not (math.isfinite(eta) and eta > 0):
+            raise ValueError(f"eta (r^2 regulariser / h^2) must be a positive number, got {eta!r}")
+        self.eta = float(eta)
         self.hdx = float(hdx)
         self.c0_user = c0
         self.c0_factor = float(c0_factor)
@@ -54,7 +57,8 @@ class Scheme(ABC):
         h = self.hdx * scene.dx
         c0 = self.c0_user if self.c0_user is not None else self.c0_factor * P["U"]
         self.p = dict(h=h, dx=scene.dx, c0=c0, rho0=P["rho0"], nu=P["nu"], g=list(P["g"]),
-                      kernel=self.kernel.name, hdx=self.hdx, eta2=0.01 * h * h)
+                      kernel=self.kernel.name, hdx=self.hdx, eta=self.eta,
+                      eta2=self.eta * h * h)
         return self.p
 
     def stable_dt(self, scene: Any) -> float:

@@ -30,8 +30,8 @@ class EDAC(Scheme):
 
     def __init__(self, form: str = "journal", alpha: float = 0.5, kernel: str = "quintic",
                  hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0,
-                 clamp_wall_pressure: bool = False) -> None:
-        super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor)
+                 clamp_wall_pressure: bool = False, eta: float = 0.01) -> None:
+        super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
         if form not in FORMS:
             raise ValueError(f"unknown EDAC form {form!r}; choose one of {', '.join(FORMS)}")
         if not (math.isfinite(alpha) and alpha >= 0):
@@ -91,9 +91,10 @@ class EDACTV(EDAC):
     name = "edac-tv"
 
     def __init__(self, pb_factor: float = 1.0, alpha: float = 0.5, kernel: str = "quintic",
-                 hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0) -> None:
+                 hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0,
+                 eta: float = 0.01) -> None:
         super().__init__(form="journal", alpha=alpha, kernel=kernel, hdx=hdx, c0=c0,
-                         c0_factor=c0_factor)
+                         c0_factor=c0_factor, eta=eta)
         if not (math.isfinite(pb_factor) and pb_factor >= 0):
             raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")
         self.pb_factor = float(pb_factor)
