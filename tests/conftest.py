@@ -30,3 +30,19 @@ def brute_force_pairs(points, radius, lo=None, hi=None, periodic=None):
     if not out_i:
         return set()
     return set(zip(np.concatenate(out_i).tolist(), np.concatenate(out_j).tolist()))
+
+
+def run_channel_errors(case, nx, times=(2.0, 100.0), scheme="edac", **scheme_options):
+    """Run a channel case (3 wall layers) and return {t: max |u - u_exact| / U} at each time."""
+    import edacsph
+    from edacsph import cases
+
+    mod = cases.get(case)
+    scene = mod.make(nx=nx, layers=3)
+    sim = edacsph.Simulation(scene, scheme, tf=0.0, **scheme_options)
+    out = {}
+    for t in times:
+        sim.tf = t
+        sim.run()
+        out[t] = mod.errors(scene, sim.t)["linf"]
+    return out

@@ -15,7 +15,8 @@ from . import _core, cases, schemes
 from .kernels import Kernel, kernel_names
 from .neighbors import NeighborList, find_neighbors, find_pairs
 from .particles import ParticleArray
-from .scene import Scene, lattice
+from .geometry import lattice, wall_layers
+from .scene import Scene
 from .simulation import BlowUpError, Simulation
 
 __version__ = "0.1.0"
@@ -46,6 +47,7 @@ __all__ = [
     "have_openmp",
     "kernel_names",
     "lattice",
+    "wall_layers",
     "schemes",
     "set_threads",
     "__version__",

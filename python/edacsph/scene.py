@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from ._validate import AXES, box_bounds, periodic_flags, positive
+from .geometry import lattice
 from .particles import ParticleArray
 
 __all__ = ["Scene", "lattice"]
@@ -94,15 +95,3 @@ class Scene:
                         f"{name} particle {i} lies outside the domain along {AXES[a]}: "
                         f"{x[i]} not in [{self.lo[a]}, {self.hi[a]}]"
                     )
-
-
-def lattice(lo: Any, hi: Any, dx: float) -> np.ndarray:
-    """Cell-centred lattice points filling the box [lo, hi] at spacing dx, shape (N, D)."""
-    lo = np.asarray(lo, dtype=float)
-    hi = np.asarray(hi, dtype=float)
-    axes = []
-    for a in range(len(lo)):
-        n = int(round((hi[a] - lo[a]) / dx))
-        axes.append(lo[a] + (np.arange(n) + 0.5) * dx)
-    grid = np.meshgrid(*axes, indexing="ij")
-    return np.stack([g.ravel() for g in grid], axis=1)
