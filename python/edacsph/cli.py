@@ -79,6 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--alpha", type=_nonneg_float, help="EDAC alpha (nu_edac = alpha h c0/8)")
     run.add_argument("--form", choices=["journal", "seed"], help="EDAC form")
     run.add_argument("--perturb", type=_nonneg_float, help="random lattice perturbation / dx")
+    run.add_argument("--restart-file", dest="restart_file",
+                     help="continue from this snapshot (same case; scheme and settings from it)")
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     run.set_defaults(func=_run)
 
@@ -111,10 +113,14 @@ def _run(args: argparse.Namespace) -> int:
     from .simulation import Simulation
 
     case = cases.get(args.case)
+    if args.restart_file:
+        return _restart(args, case)
     scheme_name = args.scheme or case.DEFAULT_SCHEME
     if scheme_name not in schemes.SCHEMES:
         raise ValueError(f"unknown scheme {scheme_name!r}; choose one of {', '.join(schemes.SCHEMES)}")
-    scheme = schemes.get(scheme_name, **_scheme_options(args, schemes.SCHEMES[scheme_name]))
+    options = cases.scheme_options(case, scheme_name)
+    options.update(_scheme_options(args, schemes.SCHEMES[scheme_name]))
+    scheme = schemes.get(scheme_name, **options)
     make_args: dict[str, Any] = {}
     accepted = inspect.signature(case.make).parameters
     for flag, key in (("nx", "nx"), ("re", "re"), ("perturb", "perturb")):
@@ -144,6 +150,32 @@ def _run(args: argparse.Namespace) -> int:
         if errs:
             print("edacsph: errors against the reference: "
                   + ", ".join(f"{k} = {v:.4g}" for k, v in errs.items()))
+    return 0
+
+
+def _restart(args: argparse.Namespace, case: Any) -> int:
+    from .io.hdf5 import read_snapshot
+    from .simulation import Simulation
+
+    snap = read_snapshot(args.restart_file)
+    if snap.get("case") != case.NAME:
+        raise ValueError(f"{args.restart_file} is a snapshot of case {snap.get('case')!r}, "
+                         f"not {case.NAME!r}")
+    if args.scheme and args.scheme != snap.get("scheme"):
+        raise ValueError(f"{args.restart_file} was written by scheme {snap.get('scheme')!r}, "
+                         f"not {args.scheme!r}")
+    fixed = [f for f in ("nx", "re", "dt", "kernel", "hdx", "c0", "alpha", "form", "perturb")
+             if getattr(args, f) is not None]
+    if fixed:
+        raise ValueError(f"--{fixed[0]} cannot change on restart (the snapshot fixes it)")
+    tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
+    outdir = args.directory or f"{case.NAME}_output"
+    sim = Simulation.restart(args.restart_file, tf=tf, output_dir=outdir, pfreq=args.pfreq,
+                             max_steps=args.max_steps, threads=args.threads, quiet=args.quiet)
+    info = sim.run()
+    if not args.quiet:
+        print(f"edacsph: restarted at step {snap['step']}; done: {info.steps} steps to "
+              f"t = {info.t:.6g}, {len(info.snapshots)} snapshots")
     return 0
 
 

@@ -13,8 +13,13 @@ import numpy as np
 
 from . import _core
 from . import schemes as _schemes
-from .io.hdf5 import snapshot_name, write_snapshot
+from .io.hdf5 import FORMAT_VERSION, snapshot_name, write_snapshot
 from .scene import Scene
+
+
+# Parameters a scheme derives (not part of the scene): dropped when a scene is rebuilt from a file.
+_NUMERICAL_KEYS = {"h", "dx", "c0", "kernel", "hdx", "eta", "eta2", "scheme_options", "dt", "form",
+                   "alpha", "clamp_wall_pressure", "nu_edac", "pb", "pb_factor"}
 
 
 class BlowUpError(RuntimeError):
@@ -59,7 +64,8 @@ class Simulation:
     def __init__(self, scene: Scene, scheme: Any = "edac", *, tf: float, dt: float | None = None,
                  output_dir: str | Path | None = None, pfreq: int = 100,
                  max_steps: int | None = None, threads: int | None = None,
-                 reorder_every: int = 25, quiet: bool = True, **scheme_options: Any) -> None:
+                 reorder_every: int = 25, quiet: bool = True, _restart: dict | None = None,
+                 **scheme_options: Any) -> None:
         self.scene = scene
         self.scheme = _schemes.get(scheme, **scheme_options)
         if not (isinstance(tf, (int, float)) and math.isfinite(tf) and tf >= 0):
@@ -92,9 +98,50 @@ class Simulation:
         self.info = RunInfo(dt=self.dt)
         if self.output_dir is not None:
             self._prepare_output()
-        self.scheme.init_state(scene)
-        self.system.update_neighbors(True)
-        self.scheme.evaluate(self.system, self.t)
+        if _restart is None:
+            self.scheme.init_state(scene)
+            self.system.update_neighbors(True)
+            self.scheme.evaluate(self.system, self.t)
+        else:
+            # The snapshot holds the rates of the last evaluation: continue with them, unchanged,
+            # so that the run reaches the same bits as one never interrupted.
+            self.t = float(_restart["t"])
+            self.step_count = int(_restart["step"])
+
+    @classmethod
+    def restart(cls, path: str | Path, *, tf: float, output_dir: str | Path | None = None,
+                **kwargs: Any) -> Simulation:
+        """Continue a run from a snapshot written by :meth:`write`.
+
+        The scene, the scheme (with its options), the time step and every stored rate come from
+        the file; the result at any later step is bitwise that of the uninterrupted run.
+        """
+        from .io.hdf5 import read_snapshot
+        from .particles import ParticleArray
+
+        snap = read_snapshot(path)
+        for key in ("dim", "scheme", "case", "step", "lo", "hi", "periodic"):
+            if key not in snap:
+                raise ValueError(f"{path}: snapshot lacks {key!r}; it cannot be restarted")
+        if snap.get("format_version") != FORMAT_VERSION:
+            raise ValueError(f"{path}: snapshot format version {snap.get('format_version')} is "
+                             f"not {FORMAT_VERSION}; it cannot be restarted by this version")
+        params = snap["params"]
+        arrays = {}
+        for name, props in snap["arrays"].items():
+            pa = ParticleArray(name, dim=int(snap["dim"]), n=len(next(iter(props.values()))))
+            for prop, values in props.items():
+                pa.add_property(prop, values)
+            arrays[name] = pa
+        if "fluid" not in arrays:
+            raise ValueError(f"{path}: snapshot has no fluid particles")
+        scene_params = {k: v for k, v in params.items() if k not in _NUMERICAL_KEYS}
+        scene = Scene(str(snap["case"]), int(snap["dim"]), snap["lo"], snap["hi"],
+                      [bool(v) for v in snap["periodic"]], float(params["dx"]), arrays["fluid"],
+                      arrays.get("wall"), scene_params)
+        scheme = _schemes.get(str(snap["scheme"]), **params.get("scheme_options", {}))
+        return cls(scene, scheme, tf=tf, dt=float(params["dt"]), output_dir=output_dir,
+                   _restart=snap, **kwargs)
 
     # -- set-up --------------------------------------------------------------------------------
     def _allocate(self) -> None:
@@ -149,9 +196,12 @@ class Simulation:
         if self.output_dir is None:
             return None
         path = self.output_dir / snapshot_name(self.scene.case, self.step_count)
-        write_snapshot(path, t=self.t, step=self.step_count, dim=self.scene.dim,
-                       scheme=self.scheme.name, case=self.scene.case, params=self.all_params(),
-                       arrays=self.scene.arrays())
+        sc = self.scene
+        write_snapshot(path, t=self.t, step=self.step_count, dim=sc.dim,
+                       scheme=self.scheme.name, case=sc.case, params=self.all_params(),
+                       arrays=sc.arrays(),
+                       extra_attrs=dict(lo=np.asarray(sc.lo), hi=np.asarray(sc.hi),
+                                        periodic=np.asarray(sc.periodic, dtype=np.int8)))
         self.info.snapshots.append(path)
         return path
 

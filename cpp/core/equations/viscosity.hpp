@@ -14,8 +14,8 @@ inline double morris_viscosity(double mj, double rhoi, double rhoj, double nu, d
 //   du_i/dt += (1/m_i) sum_j (V_i^2 + V_j^2) eta~_ij Fij/(r^2 + eta2) u_ij,  eta~_ij = 2 mu_i mu_j/(mu_i + mu_j)
 inline double ipa_viscosity(double mi, double Vi, double Vj, double rhoi, double rhoj, double nu, double Fij, double r2,
                             double eta2) {
-  const double mui = rhoi * nu, muj = rhoj * nu;
-  const double etaij = 2.0 * mui * muj / (mui + muj);
+  // Harmonic mean of mu = rho nu with one nu: 2 rho_i rho_j nu/(rho_i + rho_j) (finite for nu = 0).
+  const double etaij = 2.0 * rhoi * rhoj * nu / (rhoi + rhoj);
   return (Vi * Vi + Vj * Vj) * etaij * Fij / (mi * (r2 + eta2));
 }
 

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from . import couette, poiseuille, taylor_green
+from . import couette, dam_break, poiseuille, taylor_green
 
-CASES: dict[str, ModuleType] = {m.NAME: m for m in (taylor_green, poiseuille, couette)}
+CASES: dict[str, ModuleType] = {
+    m.NAME: m for m in (taylor_green, poiseuille, couette, dam_break)
+}
 
 
 def get(name: str) -> ModuleType:
@@ -20,3 +22,10 @@ def get(name: str) -> ModuleType:
 
 def names() -> list[str]:
     return list(CASES)
+
+
+def scheme_options(case: str | ModuleType, scheme: str) -> dict:
+    """The options a case needs for a scheme (e.g. h/dx = 1.3 for the dam break); a user's
+    options override them."""
+    mod = get(case) if isinstance(case, str) else case
+    return dict(getattr(mod, "SCHEME_OPTIONS", {}).get(scheme, {}))

@@ -84,6 +84,8 @@ def _plain(v: Any) -> Any:
         return v.decode()
     if isinstance(v, np.generic):
         return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
     return v
 
 

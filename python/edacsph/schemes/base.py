@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import math
 from abc import ABC, abstractmethod
 from typing import Any
@@ -20,6 +21,22 @@ class Scheme(ABC):
     name: str = ""
     #: integer-like options that a user may pass by name, with their defaults
     options: dict[str, Any] = {}
+
+    def __new__(cls, *args: Any, **kwargs: Any) -> Scheme:
+        # Record the constructor arguments (defaults included): snapshots store them so that a
+        # restart rebuilds the same scheme.
+        obj = super().__new__(cls)
+        try:
+            bound = inspect.signature(cls.__init__).bind(obj, *args, **kwargs)
+        except TypeError as exc:
+            raise ValueError(f"scheme {cls.name!r}: {exc}") from None
+        bound.apply_defaults()
+        obj._options = {k: v for k, v in bound.arguments.items() if k != "self"}
+        return obj
+
+    def options(self) -> dict[str, Any]:
+        """The constructor arguments this scheme was built with (defaults included)."""
+        return dict(self._options)
 
     def __init__(self, kernel: str = "quintic", hdx: float = 1.0, c0: float | None = None,
                  c0_factor: float = 10.0, eta: float = 0.01) -> None:
@@ -58,7 +75,7 @@ class Scheme(ABC):
         c0 = self.c0_user if self.c0_user is not None else self.c0_factor * P["U"]
         self.p = dict(h=h, dx=scene.dx, c0=c0, rho0=P["rho0"], nu=P["nu"], g=list(P["g"]),
                       kernel=self.kernel.name, hdx=self.hdx, eta=self.eta,
-                      eta2=self.eta * h * h)
+                      eta2=self.eta * h * h, scheme_options=self.options())
         return self.p
 
     def stable_dt(self, scene: Any) -> float:
