@@ -51,5 +51,6 @@ void export_kernels(py::module_& m);
 void export_particles(py::module_& m);
 void export_neighbors(py::module_& m);
 void export_solver(py::module_& m);
+void export_wcsph(py::module_& m);
 
 }  // namespace edacsph::bind

@@ -19,4 +19,5 @@ PYBIND11_MODULE(_core, m) {
   bind::export_particles(m);
   bind::export_neighbors(m);
   bind::export_solver(m);
+  bind::export_wcsph(m);
 }

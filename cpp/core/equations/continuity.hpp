@@ -1,0 +1,21 @@
+// Continuity equation and density diffusion. grad_i W_ij = F(r) x_ij, Fij = x_ij . grad_i W_ij
+// (negative), eta2 = 0.01 h^2.
+#pragma once
+
+namespace edacsph::eq {
+
+// Continuity in the usual SPH form (Monaghan 1992, ARAA 30, eq. 2.17; Monaghan 2005, Rep. Prog.
+// Phys. 68, eq. 4.11):
+//   drho_i/dt = sum_j m_j u_ij . grad_i W_ij,   u_ij = u_i - u_j
+inline double continuity(double mj, double uij_dot_gradW) { return mj * uij_dot_gradW; }
+
+// Density diffusion of Molteni & Colagrossi (2009, Comput. Phys. Commun. 180, 861-872; the
+// delta-SPH term of Marrone et al. 2011, CMAME 200, without their renormalised-gradient correction):
+//   drho_i/dt += delta h c0 sum_j psi_ij . grad_i W_ij V_j,   psi_ij = 2 (rho_j - rho_i) x_ji/|x_ji|^2
+// With x_ji = -x_ij this is delta h c0 sum_j 2 (rho_i - rho_j) Fij/(r^2 + eta2) V_j, V_j = m_j/rho_j:
+// a Laplacian of rho (Fij < 0, so rho_i > rho_j lowers rho_i). `dhc` = delta h c0.
+inline double density_diffusion(double dhc, double Vj, double rhoi_minus_rhoj, double Fij, double r2, double eta2) {
+  return dhc * 2.0 * rhoi_minus_rhoj * Fij / (r2 + eta2) * Vj;
+}
+
+}  // namespace edacsph::eq

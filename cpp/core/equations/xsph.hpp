@@ -1,0 +1,14 @@
+// XSPH velocity correction (Monaghan 1989, J. Comput. Phys. 82, eq. 2.6; Monaghan 1992, eq. 4.3):
+// particles move with u_i + du_i, nudged towards their neighbours' mean velocity,
+//   du_i = -eps sum_j m_j u_ij W_ij / rhobar_ij,   rhobar_ij = (rho_i + rho_j)/2   (fluid sources).
+// The momentum equation is unchanged: only the advection velocity is corrected.
+#pragma once
+
+#include "../types.hpp"
+
+namespace edacsph::eq {
+
+// The factor multiplying u_ij in du_i.
+inline double xsph_factor(double eps, double mj, double W, double rhobar) { return -eps * mj * W / rhobar; }
+
+}  // namespace edacsph::eq
