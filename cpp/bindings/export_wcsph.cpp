@@ -9,7 +9,7 @@ namespace {
 
 template <int D>
 void rates(System<D>& s, double rho0, double c0, double gamma, double alpha, double beta, double nu, bool tensile,
-           double dx, double delta, double xsph, const std::vector<double>& g) {
+           double dx, double delta, double xsph, bool clamp_wall_pressure, const std::vector<double>& g) {
   if (g.size() != D) throw InputError("g: expected " + std::to_string(D) + " components");
   WcsphParams<D> P;
   P.rho0 = rho0;
@@ -24,6 +24,7 @@ void rates(System<D>& s, double rho0, double c0, double gamma, double alpha, dou
   P.dx = dx;
   P.delta = delta;
   P.xsph = xsph;
+  P.clamp_wall_pressure = clamp_wall_pressure;
   for (int a = 0; a < D; ++a) P.g[a] = g[a];
   with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { wcsph_rates(s, k, P); });
 }
@@ -33,7 +34,7 @@ void def_system_functions(py::module_& m, const std::string& sfx) {
   using release = py::call_guard<py::gil_scoped_release>;
   m.def(("wcsph_rates_" + sfx).c_str(), &rates<D>, py::arg("system"), py::arg("rho0"), py::arg("c0"),
         py::arg("gamma"), py::arg("alpha"), py::arg("beta"), py::arg("nu"), py::arg("tensile"), py::arg("dx"),
-        py::arg("delta"), py::arg("xsph"), py::arg("g"), release(),
+        py::arg("delta"), py::arg("xsph"), py::arg("clamp_wall_pressure"), py::arg("g"), release(),
         "Tait pressure, Adami walls (p_w, rho_w = Tait^-1(p_w)), then arho, au.. and the XSPH correction.");
   m.def(("wcsph_xsph_advect_" + sfx).c_str(), [](System<D>& s, double step) { xsph_advect(s, step); },
         py::arg("system"), py::arg("step"), release(), "x += step * (u_xsph, v_xsph[, w_xsph]), then wrap.");

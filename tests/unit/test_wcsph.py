@@ -207,7 +207,8 @@ def periodic_random_box(seed=7, nx=16):
 
 
 def test_linear_momentum_conserved_in_periodic_box():
-    """Every pair term is antisymmetric: sum m u stays put to round-off (measured ~1e-16)."""
+    """Every pair term is antisymmetric: sum m u stays put to round-off (measured 8.9e-17 of
+    sum m |u| after 50 steps with every option on)."""
     sc = periodic_random_box()
     f = sc.fluid
     p0 = np.array([(f.m * f.u).sum(), (f.m * f.v).sum()])
@@ -219,6 +220,24 @@ def test_linear_momentum_conserved_in_periodic_box():
     scale = (f.m * np.hypot(f.u, f.v)).sum()
     assert np.abs(p1 - p0).max() < 1e-13 * scale
     assert np.abs(f.au * f.m).max() > 0  # the forces are not trivially zero
+
+
+def test_linear_momentum_conserved_in_3d():
+    """The 3D build of the same stage: a periodic cube of 8^3 perturbed particles, random u."""
+    n, dx = 8, 1.0 / 8
+    rng = np.random.default_rng(11)
+    pts = np.mod(lattice([0.0] * 3, [1.0] * 3, dx) + 0.2 * dx * rng.uniform(-1, 1, (n**3, 3)), 1.0)
+    vel = rng.standard_normal((n**3, 3))
+    f = ParticleArray("fluid", dim=3, x=pts[:, 0], y=pts[:, 1], z=pts[:, 2], u=vel[:, 0],
+                      v=vel[:, 1], w=vel[:, 2], m=dx**3, rho=1.0 + 0.01 * rng.uniform(-1, 1, n**3))
+    sc = Scene("box3d", 3, [0.0] * 3, [1.0] * 3, [True] * 3, dx, f, None,
+               dict(rho0=1.0, nu=0.01, U=1.0, g=[0.0, 0.0, 0.0]))
+    mom = [(f.m * f[c]).sum() for c in "uvw"]
+    sim = Simulation(sc, "wcsph", tf=1.0, max_steps=10, tensile_correction=True, delta=0.1, xsph=0.5)
+    sim.run()
+    scale = (f.m * np.sqrt(f.u**2 + f.v**2 + f.w**2)).sum()
+    assert max(abs((f.m * f[c]).sum() - m0) for c, m0 in zip("uvw", mom, strict=True)) < 1e-13 * scale
+    assert np.abs(f.aw).max() > 0 and np.abs(f.arho).max() > 0
 
 
 def tait_energy(f, P):
@@ -263,8 +282,8 @@ def test_taylor_green_decay():
 
 
 def test_poiseuille_steady_state():
-    """nx = 10, 3 wall layers, t = 100: max error measured 0.0201 of u_max (EDAC gets the same,
-    0.0202: it is the resolution of the viscous term and the walls)."""
+    """nx = 10, 3 wall layers, t = 100: error measured 0.0201 (max) and 0.0184 (RMS) of u_max, |v|
+    1.6e-5. EDAC gets the same, 0.0202: it is the resolution of the viscous term and the walls."""
     c = cases.get("poiseuille")
     sc = c.make(nx=10, layers=3)
     sim = Simulation(sc, "wcsph", tf=100.0)
@@ -292,8 +311,9 @@ def hydrostatic_box(nx=16, layers=3, H=1.0, g=1.0, rho0=1.0, c0=10.0, gamma=7.0,
 
 
 def test_hydrostatic_box_stays_at_rest():
-    """nx = 16, t = 2 (20 acoustic crossings): max |p - rho0 g (H - y)| measured 0.0137 rho0 g H
-    (0.0047 at t = 0 is the compressible profile itself), speeds below 2e-4 sqrt(g H)."""
+    """nx = 16, t = 2 (20 acoustic crossings H/c0): max |p - rho0 g (H - y)| measured 0.0127 rho0 g H
+    and RMS 0.0052 (0.0046 at t = 0 is the compressible profile itself), max speed 3.4e-5 sqrt(g H);
+    the bottom wall's Adami pressure is within 1.3 % of rho0 g (H - y)."""
     sc = hydrostatic_box()
     H, g = sc.params["H"], 1.0
     sim = Simulation(sc, "wcsph", tf=2.0)
@@ -341,3 +361,15 @@ def test_taylor_green_clumps_without_artificial_viscosity():
     assert rmin < 0.3 and close >= 30
     rmin_t, close_t = found["tensile"]
     assert rmin_t > 0.4 and close_t <= 10
+
+
+def test_clamped_wall_pressure_and_its_density():
+    """With clamp_wall_pressure, a wall under fluid in tension keeps p_w = 0 and rho_w = rho0."""
+    sc = hydrostatic_box(nx=8)
+    sc.fluid.rho = 0.999  # fluid in tension: Adami extrapolates p_w < 0 near the top
+    w = sc.wall
+    Simulation(sc, "wcsph", tf=0.0)  # evaluates once
+    assert w.p.min() < -0.1
+    Simulation(sc, "wcsph", tf=0.0, clamp_wall_pressure=True)
+    assert w.p.min() == 0.0
+    np.testing.assert_allclose(w.rho[w.p == 0.0], 1.0, rtol=0, atol=1e-15)

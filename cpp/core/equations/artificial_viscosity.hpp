@@ -1,4 +1,5 @@
-// Monaghan's artificial viscosity (Monaghan 1992, ARAA 30, eqs. 4.1-4.2; Monaghan 2005, eq. 4.14):
+// Monaghan's artificial viscosity (Monaghan 1992, ARAA 30, 543-574; Monaghan 2005, Rep. Prog. Phys.
+// 68; equation numbers not checked):
 //   du_i/dt += -sum_j m_j Pi_ij grad_i W_ij,
 //   Pi_ij = (-alpha cbar_ij mu_ij + beta mu_ij^2) / rhobar_ij   if u_ij . x_ij < 0, else 0,
 //   mu_ij = h u_ij . x_ij / (r^2 + eta2),  eta2 = 0.01 h^2,

@@ -4,8 +4,8 @@
 
 namespace edacsph::eq {
 
-// Continuity in the usual SPH form (Monaghan 1992, ARAA 30, eq. 2.17; Monaghan 2005, Rep. Prog.
-// Phys. 68, eq. 4.11):
+// Continuity in the usual SPH form (Monaghan 1992, ARAA 30, 543-574; Monaghan 2005, Rep. Prog.
+// Phys. 68, 1703-1759; equation numbers not checked):
 //   drho_i/dt = sum_j m_j u_ij . grad_i W_ij,   u_ij = u_i - u_j
 inline double continuity(double mj, double uij_dot_gradW) { return mj * uij_dot_gradW; }
 

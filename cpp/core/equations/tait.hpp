@@ -1,10 +1,10 @@
-// Tait equation of state for weakly compressible SPH (Monaghan 1994, J. Comput. Phys. 110, eq. 3.3;
-// Batchelor 1967 for the form):
+// Tait equation of state for weakly compressible SPH (Monaghan 1994, J. Comput. Phys. 110, 399-406;
+// the law as given for water by Batchelor 1967; equation numbers not checked):
 //   p(rho) = B [(rho/rho0)^gamma - 1],   B = rho0 c0^2 / gamma          (gamma = 7 for water)
 //   c(rho) = sqrt(dp/drho) = c0 (rho/rho0)^((gamma - 1)/2)
 // and its inverse, used to give Adami wall particles the density that matches their extrapolated
-// pressure (Adami, Hu & Adams 2012, J. Comput. Phys. 231, eq. 28, with the Tait law in place of
-// their linear one):
+// pressure (as Adami, Hu & Adams 2012, J. Comput. Phys. 231, do with their equation of state; here
+// with the Tait law):
 //   rho(p) = rho0 (1 + p/B)^(1/gamma)
 // p >= -B is the whole range of the law (rho -> 0 at p = -B); below it the base 1 + p/B is held at
 // kTaitMinBase so that rho stays positive.

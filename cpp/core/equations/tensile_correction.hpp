@@ -1,5 +1,6 @@
 // Monaghan's artificial pressure against the tensile instability (Monaghan 2000, J. Comput. Phys.
-// 159, 290-311, eqs. 3.9-3.10; Gray, Monaghan & Swift 2001 for the negative-pressure factor):
+// 159, 290-311, "SPH without a tensile instability"; the factors 0.01 and 0.2 as PySPH uses them;
+// equation numbers not checked):
 //   du_i/dt += -sum_j m_j R_ij f_ij^n grad_i W_ij,   f_ij = W_ij / W(dp),  n = 4,
 //   R_ij = R_i + R_j,   R_i = 0.01 p_i/rho_i^2 if p_i > 0, else 0.2 |p_i|/rho_i^2,
 // with dp the initial particle spacing. The extra repulsion grows as particles come closer than

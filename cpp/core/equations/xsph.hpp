@@ -1,4 +1,5 @@
-// XSPH velocity correction (Monaghan 1989, J. Comput. Phys. 82, eq. 2.6; Monaghan 1992, eq. 4.3):
+// XSPH velocity correction (Monaghan 1989, J. Comput. Phys. 82, 1-15; Monaghan 1992, ARAA 30;
+// equation numbers not checked):
 // particles move with u_i + du_i, nudged towards their neighbours' mean velocity,
 //   du_i = -eps sum_j m_j u_ij W_ij / rhobar_ij,   rhobar_ij = (rho_i + rho_j)/2   (fluid sources).
 // The momentum equation is unchanged: only the advection velocity is corrected.

@@ -3,9 +3,9 @@
 //
 // One evaluation (wcsph_rates) turns the state (x, u, rho) into rates, in three passes:
 //  1. fluid:  p = Tait(rho), c = c(rho)                                  (equations/tait.hpp)
-//  2. walls:  Adami pressure p_w and ghost velocity (System::wall_bc), then rho_w = Tait^-1(p_w) so
-//             that the wall's density matches its pressure (a wall keeping rho0 while p_w != 0 would
-//             enter p_w/rho_w^2 inconsistently), and c_w = c(rho_w)
+//  2. walls:  Adami pressure p_w (optionally clamped at 0) and ghost velocity (System::wall_bc),
+//             then rho_w = Tait^-1(p_w) so that the wall's density matches its pressure (a wall
+//             keeping rho0 while p_w != 0 would enter p_w/rho_w^2 inconsistently), and c_w = c(rho_w)
 //  3. fluid, one gather over fluid and wall neighbours:
 //       arho = sum_j m_j u_ij . grad W  [+ delta-SPH diffusion]           (equations/continuity.hpp)
 //       a    = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij [+ R_ij f^4]) grad W
@@ -44,6 +44,7 @@ struct WcsphParams {
   double dx = 0.0;                            // initial spacing, for f = W/W(dx)
   double delta = 0.0;                         // Molteni-Colagrossi density diffusion; 0 = off
   double xsph = 0.0;                          // XSPH epsilon; 0 = off
+  bool clamp_wall_pressure = false;           // p_w >= 0 (free surfaces)
   Vec<D> g = Vec<D>::Zero();
 };
 
@@ -60,7 +61,7 @@ void wcsph_state(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
     cs[i] = tait.sound_speed(rho[i]);
   });
   if (!sys.has_wall()) return;
-  sys.wall_bc(kern, P.g, false);
+  sys.wall_bc(kern, P.g, P.clamp_wall_pressure);
   auto& w = sys.wall();
   const double* pw = w.data("p");
   double* rhow = w.data("rho");

@@ -66,6 +66,8 @@ class WCSPH(Scheme):
     xsph : XSPH epsilon for the advection velocity (0 = off; PySPH always uses 0.5).
     rho_from_p : at the start, set rho = Tait^-1(p) from the scene's pressure (default: keep the
         scene's rho, so p starts as Tait(rho)).
+    clamp_wall_pressure : keep the Adami wall pressure >= 0 (free surfaces: a negative wall
+        pressure glues fluid to the wall); the wall density follows the clamped pressure.
     kernel, hdx, c0, c0_factor : as for every scheme (quintic, h = dx, c0 = 10 U).
     """
 
@@ -73,7 +75,8 @@ class WCSPH(Scheme):
 
     def __init__(self, alpha: float = 0.1, beta: float = 0.0, gamma: float = 7.0,
                  viscosity: bool = True, tensile_correction: bool = False, delta: float = 0.0,
-                 xsph: float = 0.0, rho_from_p: bool = False, kernel: str = "quintic",
+                 xsph: float = 0.0, rho_from_p: bool = False,
+                 clamp_wall_pressure: bool = False, kernel: str = "quintic",
                  hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor)
         self.alpha = _finite("alpha (artificial viscosity)", alpha)
@@ -84,6 +87,7 @@ class WCSPH(Scheme):
         self.viscosity = bool(viscosity)
         self.tensile = bool(tensile_correction)
         self.rho_from_p = bool(rho_from_p)
+        self.clamp = bool(clamp_wall_pressure)
         self.dim = 2
 
     # -- properties ----------------------------------------------------------------------------
@@ -107,6 +111,7 @@ class WCSPH(Scheme):
         p.update(nu_scene=p["nu"], nu=p["nu"] if self.viscosity else 0.0, alpha=self.alpha,
                  beta=self.beta, gamma=self.gamma, tensile_correction=self.tensile,
                  delta=self.delta, xsph=self.xsph, rho_from_p=self.rho_from_p,
+                 clamp_wall_pressure=self.clamp,
                  B=p["rho0"] * p["c0"] ** 2 / self.gamma)
         return p
 
@@ -137,7 +142,7 @@ class WCSPH(Scheme):
         p = self.p
         fn = _core.wcsph_rates_2d if self.dim == 2 else _core.wcsph_rates_3d
         fn(system, p["rho0"], p["c0"], self.gamma, self.alpha, self.beta, p["nu"], self.tensile,
-           p["dx"], self.delta, self.xsph, p["g"])
+           p["dx"], self.delta, self.xsph, self.clamp, p["g"])
 
     _SCALARS = [("rho", "arho", "rho0s")]
 
