@@ -233,10 +233,12 @@ def test_linear_momentum_conserved_in_3d():
     sc = Scene("box3d", 3, [0.0] * 3, [1.0] * 3, [True] * 3, dx, f, None,
                dict(rho0=1.0, nu=0.01, U=1.0, g=[0.0, 0.0, 0.0]))
     mom = [(f.m * f[c]).sum() for c in "uvw"]
-    sim = Simulation(sc, "wcsph", tf=1.0, max_steps=10, tensile_correction=True, delta=0.1, xsph=0.5)
+    sim = Simulation(sc, "wcsph", tf=1.0, max_steps=10, tensile_correction=True, delta=0.1,
+                     xsph=0.5)
     sim.run()
     scale = (f.m * np.sqrt(f.u**2 + f.v**2 + f.w**2)).sum()
-    assert max(abs((f.m * f[c]).sum() - m0) for c, m0 in zip("uvw", mom, strict=True)) < 1e-13 * scale
+    change = [abs((f.m * f[c]).sum() - m0) for c, m0 in zip("uvw", mom, strict=True)]
+    assert max(change) < 1e-13 * scale
     assert np.abs(f.aw).max() > 0 and np.abs(f.arho).max() > 0
 
 
@@ -311,8 +313,8 @@ def hydrostatic_box(nx=16, layers=3, H=1.0, g=1.0, rho0=1.0, c0=10.0, gamma=7.0,
 
 
 def test_hydrostatic_box_stays_at_rest():
-    """nx = 16, t = 2 (20 acoustic crossings H/c0): max |p - rho0 g (H - y)| measured 0.0127 rho0 g H
-    and RMS 0.0052 (0.0046 at t = 0 is the compressible profile itself), max speed 3.4e-5 sqrt(g H);
+    """nx = 16, t = 2 (20 acoustic crossings H/c0): max |p - rho0 g (H - y)| measured
+    0.0127 rho0 g H and RMS 0.0052 (0.0046 at t = 0 is the compressible profile itself), max speed 3.4e-5 sqrt(g H);
     the bottom wall's Adami pressure is within 1.3 % of rho0 g (H - y)."""
     sc = hydrostatic_box()
     H, g = sc.params["H"], 1.0
