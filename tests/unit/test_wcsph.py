@@ -314,8 +314,8 @@ def hydrostatic_box(nx=16, layers=3, H=1.0, g=1.0, rho0=1.0, c0=10.0, gamma=7.0,
 
 def test_hydrostatic_box_stays_at_rest():
     """nx = 16, t = 2 (20 acoustic crossings H/c0): max |p - rho0 g (H - y)| measured
-    0.0127 rho0 g H and RMS 0.0052 (0.0046 at t = 0 is the compressible profile itself), max speed 3.4e-5 sqrt(g H);
-    the bottom wall's Adami pressure is within 1.3 % of rho0 g (H - y)."""
+    0.0127 rho0 g H and RMS 0.0052 (0.0046 at t = 0 is the compressible profile itself), max
+    speed 3.4e-5 sqrt(g H); the bottom wall's Adami pressure is within 1.3 % of rho0 g (H - y)."""
     sc = hydrostatic_box()
     H, g = sc.params["H"], 1.0
     sim = Simulation(sc, "wcsph", tf=2.0)
