@@ -45,7 +45,11 @@ def write_snapshot(path: str | os.PathLike, *, t: float, step: int, dim: int, sc
             for name, pa in arrays.items():
                 g = f.create_group(name)
                 for prop in pa.properties:
-                    g.create_dataset(prop, data=np.asarray(pa[prop], dtype=np.float64))
+                    data = np.asarray(pa[prop], dtype=np.float64)
+                    # Lossless gzip keeps snapshots restartable bit for bit; byte shuffling was
+                    # measured to compress SPH fields worse, so it is off.
+                    g.create_dataset(prop, data=data, compression="gzip" if len(data) else None,
+                                     compression_opts=4 if len(data) else None)
         os.replace(tmp, path)
     finally:
         if tmp.exists():
