@@ -15,6 +15,7 @@ from typing import Any
 
 EXIT_BAD_INPUT = 2
 EXIT_BLOWUP = 3
+EXIT_OUTPUT = 4
 
 
 def _positive_int(text: str) -> int:
@@ -57,9 +58,16 @@ def _nonneg_float(text: str) -> float:
     return v
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line (no usage block), exit code 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} -h)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="edacsph", description="EDAC-SPH solver with a C++ core.")
-    sub = ap.add_subparsers(dest="command", required=True)
+    ap = _Parser(prog="edacsph", description="EDAC-SPH solver with a C++ core.")
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     run = sub.add_parser("run", help="run a built-in case", description="Run a built-in case.")
     run.add_argument("case", help="case name (see 'edacsph cases')")
@@ -207,7 +215,7 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .simulation import BlowUpError
+    from .simulation import BlowUpError, OutputError
 
     args = build_parser().parse_args(argv)
     try:
@@ -215,6 +223,9 @@ def main(argv: list[str] | None = None) -> int:
     except BlowUpError as exc:
         print(f"edacsph: run failed: {exc}", file=sys.stderr)
         return EXIT_BLOWUP
+    except OutputError as exc:
+        print(f"edacsph: output failed: {exc}", file=sys.stderr)
+        return EXIT_OUTPUT
     except ValueError as exc:
         print(f"edacsph: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

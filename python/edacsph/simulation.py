@@ -26,6 +26,10 @@ class BlowUpError(RuntimeError):
     """The run became invalid (NaN, escaped particle, ...); the message names step, time and what."""
 
 
+class OutputError(RuntimeError):
+    """A snapshot could not be written (full disk, removed directory, ...); earlier ones are intact."""
+
+
 @dataclass
 class RunInfo:
     steps: int = 0
@@ -94,6 +98,8 @@ class Simulation:
         self.params["dt"] = self.dt
         self._allocate()
         scene.check_particles()
+        if _restart is None:
+            self._check_not_in_walls()
         self.system = self._build_system()
         self.info = RunInfo(dt=self.dt)
         if self.output_dir is not None:
@@ -161,6 +167,26 @@ class Simulation:
                     i = int(np.argmin(pa[name] > 0))
                     raise ValueError(f"{pa.name} particle {i}: {name} must be positive, got {pa[name][i]}")
 
+    def _check_not_in_walls(self) -> None:
+        """A fluid particle closer than dx/2 to a wall particle is inside the wall: refuse it."""
+        sc = self.scene
+        if sc.wall is None or not len(sc.wall) or not len(sc.fluid):
+            return
+        from .neighbors import find_pairs
+
+        nf = len(sc.fluid)
+        pts = np.concatenate([sc.fluid.positions(), sc.wall.positions()])
+        lo = np.minimum(sc.lo, pts.min(axis=0))
+        hi = np.maximum(sc.hi, pts.max(axis=0))
+        i, j = find_pairs(pts, 0.5 * sc.dx, lo, hi, sc.periodic)
+        mixed = (i < nf) & (j >= nf)
+        if mixed.any():
+            k = int(np.argmax(mixed))
+            raise ValueError(
+                f"fluid particle {int(i[k])} at {pts[i[k]].round(6).tolist()} is inside the wall "
+                f"(closer than dx/2 to wall particle {int(j[k]) - nf})"
+            )
+
     def _build_system(self) -> Any:
         sc = self.scene
         cls = _core.System2D if sc.dim == 2 else _core.System3D
@@ -197,11 +223,17 @@ class Simulation:
             return None
         path = self.output_dir / snapshot_name(self.scene.case, self.step_count)
         sc = self.scene
-        write_snapshot(path, t=self.t, step=self.step_count, dim=sc.dim,
-                       scheme=self.scheme.name, case=sc.case, params=self.all_params(),
-                       arrays=sc.arrays(),
-                       extra_attrs=dict(lo=np.asarray(sc.lo), hi=np.asarray(sc.hi),
-                                        periodic=np.asarray(sc.periodic, dtype=np.int8)))
+        try:
+            write_snapshot(path, t=self.t, step=self.step_count, dim=sc.dim,
+                           scheme=self.scheme.name, case=sc.case, params=self.all_params(),
+                           arrays=sc.arrays(),
+                           extra_attrs=dict(lo=np.asarray(sc.lo), hi=np.asarray(sc.hi),
+                                            periodic=np.asarray(sc.periodic, dtype=np.int8)))
+        except OSError as exc:
+            raise OutputError(
+                f"could not write snapshot {path} at step {self.step_count}, t = {self.t:.6g}: "
+                f"{exc.strerror or exc}"
+            ) from None
         self.info.snapshots.append(path)
         return path
 

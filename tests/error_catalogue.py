@@ -1,0 +1,282 @@
+"""The catalogue of bad input: each entry is a call that must fail with a clear message.
+
+Used by unit/test_errors_catalogue.py (each entry is a test) and by docs/make_errors_md.py (which
+writes docs/errors.md with the message each entry actually gets).
+"""
+
+from __future__ import annotations
+
+import errno
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+
+import edacsph
+from edacsph import Kernel, ParticleArray, Scene, cases, find_pairs
+
+
+@dataclass
+class Entry:
+    id: str
+    area: str
+    what: str
+    call: Callable[[Any], Any]  # receives a tmp directory (pathlib.Path)
+    exc: type
+    match: str
+
+
+P2 = np.array([[0.2, 0.2], [0.4, 0.4]])
+
+
+def _tg(nx=10, **kw):
+    return cases.get("taylor_green").make(nx=nx, **kw)
+
+
+def _channel():
+    return cases.get("poiseuille").make(nx=10, layers=3)
+
+
+def _scene(**over):
+    args = dict(case="custom", dim=2, lo=[0, 0], hi=[1, 1], periodic=[True, True], dx=0.1,
+                fluid=ParticleArray("fluid", x=[0.5], y=[0.5], m=1.0, rho=1.0),
+                params=dict(rho0=1.0, nu=0.01, U=1.0))
+    args.update(over)
+    return Scene(**args)
+
+
+def _with(scene_fn, mutate):
+    s = scene_fn()
+    mutate(s)
+    return s
+
+
+def _sim(scene_fn=_tg, scheme="edac-tv", **kw):
+    kw.setdefault("tf", 1.0)
+    return lambda tmp: edacsph.Simulation(scene_fn(), scheme, **kw)
+
+
+def _full_disk(tmp):
+    import edacsph.io.hdf5 as h
+
+    def boom(*a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    sim = edacsph.Simulation(_tg(), "edac-tv", tf=1.0, output_dir=tmp)
+    real = h.h5py.File
+    h.h5py.File = boom
+    try:
+        sim.write()
+    finally:
+        h.h5py.File = real
+
+
+def _restart_from(content: bytes | None, make_h5=None):
+    def call(tmp):
+        p = tmp / "snap.h5"
+        if make_h5 is not None:
+            import h5py
+
+            with h5py.File(p, "w") as f:
+                make_h5(f)
+        else:
+            p.write_bytes(content)
+        edacsph.Simulation.restart(p, tf=1.0)
+
+    return call
+
+
+def _truncated(tmp):
+    d = tmp / "run"
+    edacsph.Simulation(_tg(), "edac-tv", tf=1e-3, output_dir=d).run()
+    snap = sorted(d.glob("*.h5"))[-1]
+    bad = tmp / "trunc.h5"
+    bad.write_bytes(snap.read_bytes()[:1500])
+    edacsph.Simulation.restart(bad, tf=1.0)
+
+
+def _old_version(tmp):
+    import h5py
+
+    d = tmp / "run"
+    edacsph.Simulation(_tg(), "edac-tv", tf=1e-3, output_dir=d).run()
+    snap = sorted(d.glob("*.h5"))[-1]
+    with h5py.File(snap, "r+") as f:
+        f.attrs["format_version"] = 99
+    edacsph.Simulation.restart(snap, tf=1.0)
+
+
+def _fluid_in_wall():
+    s = _channel()
+    s.fluid.y[0] = s.wall.y[0] + 0.1 * s.dx
+    s.fluid.x[0] = s.wall.x[0]
+    return s
+
+
+def _unwritable(tmp):
+    blocker = tmp / "file"
+    blocker.write_text("x")
+    edacsph.Simulation(_tg(), "edac-tv", tf=1.0, output_dir=blocker / "sub")
+
+
+E = Entry
+CATALOGUE: list[Entry] = [
+    # --- neighbour search ---------------------------------------------------------------
+    E("pairs-shape", "find_pairs", "points of shape (N, 4)",
+      lambda t: find_pairs(np.zeros((3, 4)), 0.1), ValueError, r"shape \(N, 2\) or \(N, 3\)"),
+    E("pairs-1d", "find_pairs", "points a 1-D array",
+      lambda t: find_pairs(np.zeros(5), 0.1), ValueError, "shape"),
+    E("pairs-complex", "find_pairs", "complex points",
+      lambda t: find_pairs(np.zeros((3, 2), complex), 0.1), ValueError, "dtype complex"),
+    E("pairs-str", "find_pairs", "string points",
+      lambda t: find_pairs(np.array([["a", "b"]]), 0.1), ValueError, "real numbers"),
+    E("pairs-nan", "find_pairs", "a NaN coordinate",
+      lambda t: find_pairs(np.array([[0.0, np.nan]]), 0.1), ValueError, r"row 0, axis y"),
+    E("pairs-inf", "find_pairs", "an infinite coordinate",
+      lambda t: find_pairs(np.array([[0, 0], [np.inf, 0]]), 0.1), ValueError, r"row 1, axis x"),
+    E("pairs-r0", "find_pairs", "radius 0",
+      lambda t: find_pairs(P2, 0.0), ValueError, "radius must be a positive"),
+    E("pairs-rneg", "find_pairs", "negative radius",
+      lambda t: find_pairs(P2, -1), ValueError, "radius must be a positive"),
+    E("pairs-rnan", "find_pairs", "NaN radius",
+      lambda t: find_pairs(P2, float("nan")), ValueError, "radius must be a positive"),
+    E("pairs-rstr", "find_pairs", "radius not a number",
+      lambda t: find_pairs(P2, "big"), ValueError, "radius must be a number"),
+    E("pairs-outside", "find_pairs", "a point outside a non-periodic box",
+      lambda t: find_pairs(np.array([[0.5, 1.5]]), 0.1, [0, 0], [1, 1]), ValueError,
+      "point 0 lies outside the box along axis y"),
+    E("pairs-lohi", "find_pairs", "lo >= hi",
+      lambda t: find_pairs(P2, 0.1, [0, 1], [1, 1]), ValueError, "lo must be less than hi along axis y"),
+    E("pairs-lolen", "find_pairs", "lo with the wrong length",
+      lambda t: find_pairs(P2, 0.1, [0, 0, 0], [1, 1]), ValueError, "lo must have 2 entries"),
+    E("pairs-onlylo", "find_pairs", "lo without hi",
+      lambda t: find_pairs(P2, 0.1, lo=[0, 0]), ValueError, "both lo and hi"),
+    E("pairs-perbox", "find_pairs", "periodic axes without a box",
+      lambda t: find_pairs(P2, 0.1, periodic=[True, True]), ValueError, "periodic axes need the box"),
+    E("pairs-perlen", "find_pairs", "periodic with the wrong length",
+      lambda t: find_pairs(P2, 0.1, [0, 0], [1, 1], [True]), ValueError, "expected 2 entries"),
+    E("pairs-perbool", "find_pairs", "periodic entries not bools",
+      lambda t: find_pairs(P2, 0.1, [0, 0], [1, 1], [1, 0]), ValueError, r"periodic\[0\] \(axis x\)"),
+    E("pairs-perradius", "find_pairs", "radius above half a periodic box length",
+      lambda t: find_pairs(P2, 0.3, [0, 0], [1, 0.5], [False, True]), ValueError,
+      "too large for the periodic axis y"),
+    # --- kernels ------------------------------------------------------------------------
+    E("kernel-name", "Kernel", "unknown kernel name",
+      lambda t: Kernel("gauss"), ValueError, "unknown kernel 'gauss'"),
+    E("kernel-dim", "Kernel", "dimension 1",
+      lambda t: Kernel("cubic", 1), ValueError, "dim must be 2 or 3"),
+    E("kernel-h0", "Kernel", "h = 0",
+      lambda t: Kernel("cubic").value(np.array([0.1]), 0.0), ValueError, "h must be a positive"),
+    E("kernel-hnan", "Kernel", "h NaN",
+      lambda t: Kernel("cubic").value(np.array([0.1]), float("nan")), ValueError, "h must be a positive"),
+    E("kernel-rneg", "Kernel", "negative distance",
+      lambda t: Kernel("cubic").value(np.array([-0.1]), 1.0), ValueError, "non-negative"),
+    E("kernel-gshape", "Kernel", "gradient of (N, 3) separations in 2D",
+      lambda t: Kernel("cubic").gradient(np.zeros((4, 3)), 1.0), ValueError, r"shape \(N, 2\)"),
+    # --- particle arrays ----------------------------------------------------------------
+    E("pa-dim", "ParticleArray", "dimension 4",
+      lambda t: ParticleArray("f", dim=4), ValueError, "dim must be 2 or 3"),
+    E("pa-name", "ParticleArray", "empty name",
+      lambda t: ParticleArray(""), ValueError, "non-empty string"),
+    E("pa-len", "ParticleArray", "properties of different lengths",
+      lambda t: ParticleArray("f", x=[0, 1, 2], m=[1, 2]), ValueError, "property 'm' has 2 values, expected 3"),
+    E("pa-setlen", "ParticleArray", "assigning the wrong number of values",
+      lambda t: setattr(ParticleArray("f", n=3), "u", [1.0, 2.0]), ValueError, "expected 3 values"),
+    E("pa-setnan", "ParticleArray", "assigning NaN",
+      lambda t: setattr(ParticleArray("f", n=2), "u", [1.0, np.nan]), ValueError, "must be finite"),
+    E("pa-unknown", "ParticleArray", "an unknown property",
+      lambda t: ParticleArray("f", n=2)["q"], KeyError, "no property 'q'"),
+    E("pa-propname", "ParticleArray", "a property name that is not an identifier",
+      lambda t: ParticleArray("f", n=2).add_property("1x"), ValueError, "identifier"),
+    E("pa-resize", "ParticleArray", "negative size",
+      lambda t: ParticleArray("f", n=2).resize(-1), ValueError, "non-negative integer"),
+    E("pa-perm", "ParticleArray", "permutation with repeats",
+      lambda t: ParticleArray("f", n=3).permute([0, 0, 1]), ValueError, "not a permutation"),
+    E("pa-builtin", "ParticleArray", "removing a position",
+      lambda t: ParticleArray("f", n=3).remove_property("x"), ValueError, "built-in"),
+    # --- scenes ---------------------------------------------------------------------------
+    E("scene-dim", "Scene", "dimension 5", lambda t: _scene(dim=5), ValueError, "dim must be 2 or 3"),
+    E("scene-rho0", "Scene", "params without rho0",
+      lambda t: _scene(params=dict(nu=0.1, U=1.0)), ValueError, "missing 'rho0'"),
+    E("scene-nu", "Scene", "negative viscosity",
+      lambda t: _scene(params=dict(rho0=1.0, nu=-1.0, U=1.0)), ValueError, "nu must be a non-negative"),
+    E("scene-rho0neg", "Scene", "rho0 = 0",
+      lambda t: _scene(params=dict(rho0=0.0, nu=0.0, U=1.0)), ValueError, "rho0 must be a positive"),
+    E("scene-g", "Scene", "g with 3 components in 2D",
+      lambda t: _scene(params=dict(rho0=1.0, nu=0.0, U=1.0, g=[0, 0, -1])), ValueError, "g must be a finite vector of 2"),
+    E("scene-dx", "Scene", "dx = 0", lambda t: _scene(dx=0.0), ValueError, "dx must be a positive"),
+    E("scene-box", "Scene", "box with lo >= hi", lambda t: _scene(hi=[1, 0]), ValueError, "lo must be less than hi along axis y"),
+    E("scene-arrdim", "Scene", "a 3D array in a 2D scene",
+      lambda t: _scene(fluid=ParticleArray("fluid", dim=3, n=1)), ValueError, "is 3D in a 2D scene"),
+    # --- runs -------------------------------------------------------------------------------
+    E("run-tf", "Simulation", "negative final time", _sim(tf=-1.0), ValueError, "tf must be"),
+    E("run-dt0", "Simulation", "dt = 0", _sim(dt=0.0), ValueError, "dt must be a positive"),
+    E("run-dtneg", "Simulation", "negative dt", _sim(dt=-1e-3), ValueError, "dt must be a positive"),
+    E("run-pfreq", "Simulation", "pfreq = 0", _sim(pfreq=0), ValueError, "pfreq must be a positive"),
+    E("run-maxsteps", "Simulation", "negative max_steps", _sim(max_steps=-1), ValueError, "max_steps"),
+    E("run-threads", "Simulation", "threads = 0", _sim(threads=0), ValueError, "threads must be a positive"),
+    E("run-scheme", "Simulation", "unknown scheme", _sim(scheme="sph"), ValueError, "unknown scheme 'sph'"),
+    E("run-form", "Simulation", "unknown EDAC form", _sim(scheme="edac", form="paper"), ValueError, "unknown EDAC form"),
+    E("run-alpha", "Simulation", "negative EDAC alpha", _sim(scheme="edac", alpha=-1.0), ValueError, "alpha"),
+    E("run-hdx", "Simulation", "h/dx = 0", _sim(hdx=0.0), ValueError, "hdx"),
+    E("run-c0", "Simulation", "negative sound speed", _sim(c0=-10.0), ValueError, "c0 must be a positive"),
+    E("run-eta", "Simulation", "eta = 0", _sim(eta=0.0), ValueError, "eta"),
+    E("run-option", "Simulation", "an option the scheme does not have", _sim(colour="red"), ValueError,
+      "unexpected keyword argument 'colour'"),
+    E("run-nan", "Simulation", "a NaN velocity at the start",
+      _sim(lambda: _with(_tg, lambda s: s.fluid.u.__setitem__(3, np.nan))), ValueError,
+      "fluid particle 3: property 'u' is nan"),
+    E("run-outside", "Simulation", "a fluid particle outside the domain",
+      _sim(lambda: _with(_channel, lambda s: s.fluid.y.__setitem__(5, 5.0)), scheme="edac"), ValueError,
+      "fluid particle 5 lies outside the domain along y"),
+    E("run-inwall", "Simulation", "a fluid particle inside a wall", _sim(_fluid_in_wall, scheme="edac"),
+      ValueError, "fluid particle 0 .* is inside the wall"),
+    E("run-m0", "Simulation", "zero mass",
+      _sim(lambda: _with(_channel, lambda s: s.fluid.m.__setitem__(2, 0.0)), scheme="edac"), ValueError,
+      "m must be positive"),
+    E("run-rhoneg", "Simulation", "negative density",
+      _sim(lambda: _with(_channel, lambda s: s.wall.rho.__setitem__(1, -1.0)), scheme="edac"), ValueError,
+      "wall particle 1: rho must be positive"),
+    E("run-periodic", "Simulation", "a periodic box too small for the kernel support",
+      _sim(lambda: _tg(nx=4), scheme="edac"), ValueError, "too large for the periodic axis x"),
+    E("run-unwritable", "Simulation", "an unwritable output directory", _unwritable, ValueError, "not writable"),
+    E("run-diskfull", "Simulation", "a full disk while writing a snapshot", _full_disk,
+      edacsph.OutputError, "No space left on device"),
+    E("restart-garbage", "Simulation.restart", "a file that is not HDF5", _restart_from(b"junk" * 10),
+      ValueError, "not a readable HDF5"),
+    E("restart-foreign", "Simulation.restart", "an HDF5 file of another program",
+      _restart_from(None, lambda f: f.create_dataset("x", data=[1.0])), ValueError, "not an edacsph snapshot"),
+    E("restart-truncated", "Simulation.restart", "a truncated snapshot", _truncated, ValueError,
+      "not a readable HDF5"),
+    E("restart-version", "Simulation.restart", "a snapshot of another format version", _old_version,
+      ValueError, "format version 99"),
+    # --- cases ---------------------------------------------------------------------------------
+    E("case-name", "cases", "unknown case", lambda t: cases.get("vortex"), ValueError, "unknown case 'vortex'"),
+    E("case-nx", "cases", "nx = 2", lambda t: _tg(nx=2), ValueError, "nx must be an integer >= 4"),
+    E("case-re", "cases", "negative Reynolds number", lambda t: _tg(re=-5.0), ValueError, "re must be a positive"),
+    E("case-perturb", "cases", "perturbation of half a spacing", lambda t: _tg(perturb=0.5), ValueError, "perturb must be"),
+    E("case-layers", "cases", "zero wall layers", lambda t: cases.get("couette").make(nx=10, layers=0),
+      ValueError, "wall layers must be a positive"),
+    E("case-dambreak", "cases", "a dam-break column not on the lattice",
+      lambda t: cases.get("dam_break").make(nx=7, H=2.05), ValueError, "whole multiples"),
+    E("threads", "set_threads", "zero threads", lambda t: edacsph.set_threads(0), ValueError,
+      "threads must be a positive integer"),
+]
+
+# The command line: (id, argv, expected exit code, message fragment)
+CLI_CATALOGUE = [
+    ("cli-case", ["run", "nocase"], 2, "unknown case 'nocase'"),
+    ("cli-scheme", ["run", "taylor_green", "--scheme", "bogus"], 2, "unknown scheme 'bogus'"),
+    ("cli-nx0", ["run", "taylor_green", "--nx", "0"], 2, "expected a positive integer"),
+    ("cli-nxword", ["run", "taylor_green", "--nx", "ten"], 2, "expected a positive integer"),
+    ("cli-tf", ["run", "taylor_green", "--tf", "-1"], 2, "expected a finite number >= 0"),
+    ("cli-threads", ["run", "taylor_green", "--threads", "-2"], 2, "expected a positive integer"),
+    ("cli-re", ["run", "taylor_green", "--re", "nan"], 2, "expected a positive finite number"),
+    ("cli-pfreq", ["run", "taylor_green", "--pfreq", "0"], 2, "expected a positive integer"),
+    ("cli-flag", ["run", "poiseuille", "--perturb", "0.1"], 2, "has no option --perturb"),
+    ("cli-kernel", ["run", "taylor_green", "--kernel", "gauss"], 2, "unknown kernel 'gauss'"),
+    ("cli-nocommand", [], 2, "argument command"),
+    ("cli-unknownflag", ["run", "taylor_green", "--colour", "red"], 2, "unrecognized arguments"),
+    ("cli-restart-missing", ["run", "taylor_green", "--restart-file", "/nonexistent.h5"], 2,
+     "not a readable HDF5"),
+]
