@@ -17,7 +17,7 @@ from .neighbors import NeighborList, find_neighbors, find_pairs
 from .particles import ParticleArray
 from .geometry import lattice, wall_layers
 from .scene import Scene
-from .simulation import BlowUpError, OutputError, Simulation
+from .simulation import BlowUpError, Interrupted, OutputError, Simulation
 
 __version__ = "0.1.0"
 
@@ -36,6 +36,7 @@ def have_openmp() -> bool:
 
 __all__ = [
     "BlowUpError",
+    "Interrupted",
     "OutputError",
     "Kernel",
     "NeighborList",

@@ -16,6 +16,7 @@ from typing import Any
 EXIT_BAD_INPUT = 2
 EXIT_BLOWUP = 3
 EXIT_OUTPUT = 4
+EXIT_INTERRUPTED = 130
 
 
 def _positive_int(text: str) -> int:
@@ -215,7 +216,7 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .simulation import BlowUpError, OutputError
+    from .simulation import BlowUpError, Interrupted, OutputError
 
     args = build_parser().parse_args(argv)
     try:
@@ -229,6 +230,9 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"edacsph: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except Interrupted as exc:
+        print(f"edacsph: {exc}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except KeyboardInterrupt:
         print("edacsph: interrupted", file=sys.stderr)
         return 130

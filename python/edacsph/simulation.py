@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,6 +12,7 @@ import numpy as np
 
 from . import _core
 from . import schemes as _schemes
+from .progress import Progress
 from .io.hdf5 import FORMAT_VERSION, snapshot_name, write_snapshot
 from .scene import Scene
 
@@ -262,13 +262,20 @@ class Simulation:
                 )
 
     def run(self) -> RunInfo:
-        """Advance to ``tf`` (or ``max_steps``); returns timing and the snapshots written."""
+        """Advance to ``tf`` (or ``max_steps``); returns timing and the snapshots written.
+
+        SIGINT or SIGTERM during the run stop it after the current step: a final snapshot is
+        written and :class:`Interrupted` is raised. A blow-up raises :class:`BlowUpError` and
+        writes nothing more (the last snapshot on disk is the last good state).
+        """
         n = len(self.scene.fluid)
         if self.step_count == 0:
             self.write()
         t_start = time.perf_counter()
         steps_done = 0
-        last_log = t_start
+        progress = Progress(self.t, self.tf, n, quiet=self.quiet)
+        stop: list[str] = []
+        restore = _install_stop_handlers(stop)
         try:
             while self.t < self.tf * (1 - 1e-12):
                 if self.max_steps is not None and self.step_count >= self.max_steps:
@@ -288,15 +295,46 @@ class Simulation:
                 self._check()
                 if self.step_count % self.pfreq == 0:
                     self.write()
-                if not self.quiet and time.perf_counter() - last_log > 2.0:
-                    last_log = time.perf_counter()
-                    print(f"  step {self.step_count}  t = {self.t:.5g} / {self.tf:.5g}",
-                          file=sys.stderr)
+                progress.update(self.t, self.step_count)
+                if stop:
+                    break
         finally:
+            restore()
+            progress.close()
             self.info.wall_time += time.perf_counter() - t_start
             self.info.steps = self.step_count
             self.info.t = self.t
             self.info.particle_steps += steps_done * n
         if self.step_count % self.pfreq != 0:
             self.write()
+        if stop:
+            where = f"; final snapshot {self.info.snapshots[-1]}" if self.info.snapshots else ""
+            raise Interrupted(f"stopped by {stop[0]} at step {self.step_count}, "
+                              f"t = {self.t:.6g}{where}")
         return self.info
+
+
+class Interrupted(RuntimeError):
+    """The run was stopped by SIGINT or SIGTERM after writing a final snapshot."""
+
+
+def _install_stop_handlers(stop: list[str]) -> Any:
+    """Make SIGINT and SIGTERM ask the loop to stop (main thread only); returns the restorer."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return lambda: None
+    old = {}
+
+    def handler(signum: int, frame: Any) -> None:
+        stop.append(signal.Signals(signum).name)
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        old[sig] = signal.signal(sig, handler)
+
+    def restore() -> None:
+        for sig, h in old.items():
+            signal.signal(sig, h)
+
+    return restore

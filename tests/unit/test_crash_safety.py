@@ -1,0 +1,62 @@
+"""Crash safety with real processes: SIGKILL leaves every finished snapshot readable and no partial
+file under a snapshot name; SIGINT and SIGTERM write a final snapshot and exit cleanly."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import pytest
+
+from edacsph.io import list_snapshots, read_snapshot
+
+RUN = [sys.executable, "-m", "edacsph.cli", "run", "taylor_green", "--nx", "24", "--tf", "1000",
+       "--pfreq", "2", "--threads", "1", "-q"]
+
+
+def start(tmp_path):
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    return subprocess.Popen(RUN + ["-d", str(tmp_path)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=env)
+
+
+def wait_for_snapshots(tmp_path, count, timeout=120):
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if tmp_path.exists() and len(list_snapshots(tmp_path)) >= count:
+            return
+        time.sleep(0.05)
+    raise AssertionError("the run wrote no snapshots in time")
+
+
+@pytest.mark.parametrize("delay", [0.0, 0.013, 0.031])
+def test_sigkill_leaves_only_complete_snapshots(tmp_path, delay):
+    proc = start(tmp_path)
+    wait_for_snapshots(tmp_path, 3)
+    time.sleep(delay)  # land at different points of the write cycle
+    proc.kill()
+    proc.communicate(timeout=30)
+    snaps = list_snapshots(tmp_path)
+    assert len(snaps) >= 3
+    for p in snaps:
+        with h5py.File(p, "r") as f:  # every file with a snapshot name opens and is complete
+            assert f["fluid/x"].shape == f["fluid/u"].shape
+        read_snapshot(p)
+    others = [p for p in tmp_path.iterdir() if p not in snaps]
+    assert all(p.name.startswith(".") for p in others)  # only hidden temporaries may remain
+
+
+@pytest.mark.parametrize("sig,name", [(signal.SIGINT, "SIGINT"), (signal.SIGTERM, "SIGTERM")])
+def test_sigint_sigterm_write_final_snapshot(tmp_path, sig, name):
+    proc = start(tmp_path)
+    wait_for_snapshots(tmp_path, 2)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert f"stopped by {name}" in err and "final snapshot" in err and "Traceback" not in err
+    last = read_snapshot(list_snapshots(tmp_path)[-1])
+    assert last["step"] > 0
