@@ -12,6 +12,11 @@ def brute_force_pairs(points, radius, lo=None, hi=None, periodic=None):
     n, dim = pts.shape
     per = [False] * dim if periodic is None else list(periodic)
     out_i, out_j = [], []
+    with np.errstate(over="ignore", invalid="ignore"):  # huge coordinates: r^2 = inf, no pair
+        return _brute(pts, n, dim, per, radius, lo, hi, out_i, out_j)
+
+
+def _brute(pts, n, dim, per, radius, lo, hi, out_i, out_j):
     for i in range(n - 1):
         d = pts[i + 1 :] - pts[i]
         for a in range(dim):

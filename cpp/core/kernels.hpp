@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 
 #include "types.hpp"
 
@@ -108,6 +109,8 @@ struct Kernel {
     grad_norm = norm * inv_h;
     radius = Shape::q_max * h;
     radius2 = radius * radius;
+    if (!std::isfinite(grad_norm) || !std::isfinite(radius2))
+      throw InputError("kernel: h = " + std::to_string(h_) + " is out of range (the kernel normalisation overflows)");
   }
 
   double W(double r) const { return norm * Shape::w(r * inv_h); }
