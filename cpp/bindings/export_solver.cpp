@@ -3,6 +3,7 @@
 #include "common.hpp"
 #include "core/schemes/edac.hpp"
 #include "core/schemes/transport_velocity.hpp"
+#include "core/schemes/tvf.hpp"
 #include "core/sph/integrators.hpp"
 
 namespace edacsph::bind {
@@ -20,6 +21,11 @@ std::vector<ScalarVar> scalar_vars(const std::vector<std::array<std::string, 3>>
   std::vector<ScalarVar> out;
   for (const auto& t : s) out.push_back({t[0], t[1], t[2]});
   return out;
+}
+
+void check_eos(double rho0, double p0) {
+  if (!(rho0 > 0.0) || !std::isfinite(rho0)) throw InputError("linear EOS: rho0 must be a positive finite number");
+  if (!(p0 > 0.0) || !std::isfinite(p0)) throw InputError("linear EOS: p0 must be a positive finite number");
 }
 
 py::array nl_array(const std::vector<Offset>& v) {
@@ -46,8 +52,11 @@ void export_system(py::module_& m, const char* name) {
       .def("walls_changed", &S::walls_changed)
       .def(
           "number_density",
-          [](S& s, bool set_rho) { with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { s.number_density(k, set_rho); }); },
-          py::arg("set_rho"), release())
+          [](S& s, bool set_rho, bool wall_sigma) {
+            with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { s.number_density(k, set_rho, wall_sigma); });
+          },
+          py::arg("set_rho"), py::arg("wall_sigma") = true, release(),
+          "sigma = sum W for the fluid (rho = m sigma with set_rho) and, with wall_sigma, the walls.")
       .def(
           "wall_bc",
           [](S& s, const std::vector<double>& g, bool clamp) {
@@ -68,6 +77,20 @@ void export_system(py::module_& m, const char* name) {
             with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { edac_rates(s, k, P); });
           },
           py::arg("c0"), py::arg("nu"), py::arg("nu_edac"), py::arg("eta2"), py::arg("journal"), py::arg("g"), release())
+      .def(
+          "linear_eos",
+          [](S& s, double rho0, double p0) {
+            check_eos(rho0, p0);
+            linear_eos(s, rho0, p0);
+          },
+          py::arg("rho0"), py::arg("p0"), release(), "Fluid p = p0 (rho/rho0 - 1) (TVF).")
+      .def(
+          "wall_density_from_pressure",
+          [](S& s, double rho0, double p0) {
+            check_eos(rho0, p0);
+            wall_density_from_pressure(s, rho0, p0);
+          },
+          py::arg("rho0"), py::arg("p0"), release(), "Wall rho = rho0 (p/p0 + 1), after wall_bc (TVF).")
       .def("average_pressure", [](S& s) { average_pressure(s); }, release())
       .def(
           "tv_rates",

@@ -102,10 +102,10 @@ class System {
   // Wall particles moved or were replaced: rebuild their lists at the next update.
   void walls_changed() { walls_built_ = false; }
 
-  // sigma = sum_j W_ij over fluid and walls, for fluid and (if any) wall particles; rho = m sigma for
-  // the fluid when `set_rho`. Wall density is left as it is.
+  // sigma = sum_j W_ij over fluid and walls, for fluid and (with `wall_sigma`, if any) wall
+  // particles; rho = m sigma for the fluid when `set_rho`. Wall density is left as it is.
   template <class K>
-  void number_density(const K& kern, bool set_rho) {
+  void number_density(const K& kern, bool set_rho, bool wall_sigma = true) {
     auto& f = *fluid_;
     const auto xf = f.cpositions();
     double* sig = f.data("sigma");
@@ -121,7 +121,7 @@ class System {
       sig[i] = s;
       if (rho) rho[i] = m[i] * s;
     });
-    if (!walls) return;
+    if (!walls || !wall_sigma) return;
     double* sw = wall_->data("sigma");
     for_each_particle(wall_->size(), [&](std::size_t w) {
       const Vec<D> xi = load<D>(xw, w);

@@ -6,8 +6,9 @@ from typing import Any
 
 from .base import Scheme
 from .edac import EDAC, EDACTV
+from .tvf import TVF
 
-SCHEMES: dict[str, type[Scheme]] = {"edac": EDAC, "edac-tv": EDACTV}
+SCHEMES: dict[str, type[Scheme]] = {"edac": EDAC, "edac-tv": EDACTV, "tvf": TVF}
 
 
 def get(name: str | Scheme, **options: Any) -> Scheme:
@@ -23,4 +24,4 @@ def names() -> list[str]:
     return list(SCHEMES)
 
 
-__all__ = ["EDAC", "EDACTV", "SCHEMES", "Scheme", "get", "names"]
+__all__ = ["EDAC", "EDACTV", "SCHEMES", "TVF", "Scheme", "get", "names"]

@@ -1,0 +1,110 @@
+"""Transport Velocity Formulation (Adami, Hu & Adams 2013, J. Comput. Phys. 241, 292-307).
+
+Weakly compressible SPH for confined flows in which particles are advected with a transport
+velocity that a constant background pressure keeps close to a uniform arrangement:
+
+* density by summation, rho_i = m_i sigma_i with sigma_i = sum_j W_ij (fluid and wall sources);
+* linear equation of state p = p0 (rho/rho0 - 1), p0 = rho0 c0^2;
+* momentum: number-density pressure gradient with the inter-particle averaged pressure, the
+  artificial stress A = rho u (x) (u^ - u) (fluid sources), inter-particle averaged viscosity
+  (walls through their no-slip ghost velocity) and the body force;
+* transport velocity: du^/dt = du/dt - (p_b/m_i) sum_j (V_i^2 + V_j^2) grad_i W_ij,
+  p_b = pb_factor * p0;
+* walls by Adami, Hu & Adams (2012): extrapolated pressure and ghost velocity; wall density from
+  the inverse EOS, rho_w = rho0 (p_w/p0 + 1);
+* time integration by kick-drift-kick (eqs. 14-17): one evaluation per step.
+
+The C++ stages are ``number_density``, ``linear_eos``, ``wall_bc``, ``wall_density_from_pressure``
+and ``tv_rates`` (without average-pressure shift or pressure rate), stepped by ``kdk_tv_step``.
+
+Wall number density is **not** recomputed (by default): each wall particle keeps sigma_w = 1/dx^D,
+the value of a full lattice, as the reference implementation does. The walls are a continuation of the fluid
+lattice, so this is their exact number density; a recomputed sum would be deficient in the outer
+wall rows, whose support is cut off by the end of the wall, and would overweight those rows in the
+fluid-wall pair terms (V_w^2 with V_w = 1/sigma_w). The fluid's own sigma does include its wall
+neighbours. ``recompute_wall_sigma=True`` sums it every evaluation instead, as EDAC does.
+
+TVF is for confined flows only: at a free surface summation density and the background pressure
+produce a spurious push (missing neighbours), so :meth:`TVF.check_scene` refuses scenes flagged
+``free_surface``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from .base import Scheme
+
+
+class TVF(Scheme):
+    """Adami, Hu & Adams (2013) transport velocity SPH.
+
+    Parameters
+    ----------
+    pb_factor : background pressure as a multiple of p0 = rho0 c0^2 (default 1, as the reference
+        examples; 0 switches the transport velocity off: particles then move with u)
+    recompute_wall_sigma : sum the wall number density every evaluation (as EDAC) instead of
+        keeping the lattice value 1/dx^D (default False, see the module notes)
+    kernel, hdx, c0, c0_factor : as for every scheme (c0 defaults to c0_factor * U)
+    """
+
+    name = "tvf"
+
+    def __init__(self, pb_factor: float = 1.0, kernel: str = "quintic", hdx: float = 1.0,
+                 c0: float | None = None, c0_factor: float = 10.0,
+                 recompute_wall_sigma: bool = False) -> None:
+        super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor)
+        self.recompute_wall_sigma = bool(recompute_wall_sigma)
+        if not (math.isfinite(pb_factor) and pb_factor >= 0):
+            raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")
+        self.pb_factor = float(pb_factor)
+
+    def fluid_properties(self, dim: int) -> dict[str, float]:
+        props = dict(p=0.0, sigma=0.0)
+        for names in (("au", "av", "aw"), ("uhat", "vhat", "what"), ("auhat", "avhat", "awhat")):
+            props.update({k: 0.0 for k in names[:dim]})
+        return props
+
+    def wall_properties(self, dim: int) -> dict[str, float]:
+        props = dict(p=0.0, sigma=0.0)
+        props.update({k: 0.0 for k in ("ug", "vg", "wg")[:dim]})
+        return props
+
+    def check_scene(self, scene: Any) -> None:
+        if scene.params.get("free_surface", False):
+            raise ValueError(
+                f"scheme 'tvf' cannot run case {scene.case!r}: it has a free surface "
+                "(params free_surface=True), where summation density and the background pressure "
+                "act on a truncated kernel support and push particles apart; use a scheme for "
+                "free-surface flows (e.g. 'edac')"
+            )
+
+    def configure(self, scene: Any) -> dict[str, Any]:
+        p = super().configure(scene)
+        p0 = p["rho0"] * p["c0"] ** 2
+        p.update(p0=p0, pb=self.pb_factor * p0, pb_factor=self.pb_factor,
+                 recompute_wall_sigma=self.recompute_wall_sigma)
+        return p
+
+    def init_state(self, scene: Any) -> None:
+        """u^ = u for the fluid; walls get the full-lattice number density 1/dx^D (kept)."""
+        f = scene.fluid
+        for v, vh in zip(("u", "v", "w")[: scene.dim], ("uhat", "vhat", "what")):
+            f[vh] = f[v]
+        if scene.wall is not None and len(scene.wall):
+            scene.wall["sigma"] = 1.0 / scene.dx**scene.dim
+
+    def evaluate(self, system: Any, t: float) -> None:
+        p = self.p
+        system.number_density(set_rho=True, wall_sigma=self.recompute_wall_sigma)
+        system.linear_eos(p["rho0"], p["p0"])
+        system.wall_bc(p["g"], False)
+        system.wall_density_from_pressure(p["rho0"], p["p0"])
+        system.tv_rates(p["c0"], p["nu"], 0.0, p["eta2"], p["pb"], False, False, p["g"])
+
+    def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
+        system.kdk_tv_step(dt, True)  # kick to n+1/2, transport velocity, drift to n+1
+        system.update_neighbors(reorder)
+        self.evaluate(system, t + dt)
+        system.kdk_tv_step(dt, False)  # kick to n+1 with the new rates
