@@ -11,7 +11,7 @@ Script a case in a few lines::
 
 from __future__ import annotations
 
-from . import _core, cases, schemes
+from . import _core, analysis, cases, data, schemes
 from .kernels import Kernel, kernel_names
 from .neighbors import NeighborList, find_neighbors, find_pairs
 from .particles import ParticleArray
@@ -40,7 +40,9 @@ __all__ = [
     "ParticleArray",
     "Scene",
     "Simulation",
+    "analysis",
     "cases",
+    "data",
     "find_neighbors",
     "find_pairs",
     "have_openmp",

@@ -1,4 +1,4 @@
-"""The Transport Velocity Formulation (scheme ``tvf``): stages, conservation and short validation runs.
+"""The Transport Velocity Formulation (scheme ``tvf``): stages, conservation, short validation runs.
 
 Bounds were measured on this build (quintic kernel, h = dx, c0 = 10 U, p_b = p0, the scheme's stable
 dt, results identical for any thread count) and are set with a margin of about 25 % above the
@@ -20,10 +20,9 @@ become noisy (see the final report of the branch for nx=50).
 
 from __future__ import annotations
 
+import edacsph
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import Simulation, cases, schemes
 from edacsph.schemes.tvf import TVF
 
@@ -84,7 +83,7 @@ def test_init_state_sets_transport_velocity():
 
 
 def test_momentum_conserved_periodic():
-    """Every pair term is antisymmetric, so sum m u is constant in a periodic box (no walls, g=0)."""
+    """Every pair term is antisymmetric: sum m u is constant in a periodic box (no walls, g=0)."""
     scene = cases.get("taylor_green").make(nx=16, perturb=0.3, seed=3)
     f = scene.fluid
     rng = np.random.default_rng(0)

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from . import couette, poiseuille, taylor_green
+from . import cavity, couette, poiseuille, taylor_green
 
-CASES: dict[str, ModuleType] = {m.NAME: m for m in (taylor_green, poiseuille, couette)}
+CASES: dict[str, ModuleType] = {m.NAME: m for m in (taylor_green, poiseuille, couette, cavity)}
 
 
 def get(name: str) -> ModuleType:
