@@ -1,9 +1,10 @@
-// Linear (gamma = 1) equation of state of the Transport Velocity Formulation (Adami, Hu & Adams
-// 2013, J. Comput. Phys. 241, eq. 7 with gamma = 1 and no offset; the reference implementation's
-// TVF scheme uses the same law):
+// Linear equation of state of the Transport Velocity Formulation (Adami, Hu & Adams 2013,
+// J. Comput. Phys. 241: the Tait form p = p0 [(rho/rho0)^gamma - 1] + X with gamma = 1, X = 0, as
+// the reference implementation's TVF scheme uses it):
 //   p = p0 (rho/rho0 - 1),   p0 = rho0 c0^2
-// and its inverse, used to give wall particles the density that matches their extrapolated Adami
-// pressure (Adami, Hu & Adams 2012, after eq. 28):
+// and its inverse, which gives a wall particle the density that belongs to its extrapolated
+// pressure (Adami, Hu & Adams 2012, J. Comput. Phys. 231: wall density from the wall pressure
+// through the fluid's equation of state):
 //   rho_w = rho0 (p_w/p0 + 1)
 #pragma once
 
