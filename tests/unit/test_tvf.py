@@ -14,15 +14,18 @@ Couette make(nx=10, layers=3), t=100    L_inf 4.7e-4, RMS 2.5e-4    L_inf < 6e-4
 
 The Taylor-Green error is large at this resolution: TVF starts from the EOS pressure (not the exact
 one), and at the stagnation points the lattice is stretched faster than the background pressure
-(a shift of dt^2/2 a^ per step) regularises it, so the summation density and with it the pressure
-become noisy (see the final report of the branch for nx=50).
+(a shift of only dt^2/2 a^ per step) regularises it, so the summation density and with it the
+pressure become noisy. The error grows as dt shrinks (dt/4: decay 0.45) and falls with a stronger
+shift (pb_factor = 2: 0.07); edac-tv on the same run has a decay error of 0.003, and at nx = 50,
+t = 2 TVF has decay 0.36 against edac-tv's 0.013. The test guards the implementation as it is.
 """
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import Simulation, cases, schemes
 from edacsph.schemes.tvf import TVF
 
