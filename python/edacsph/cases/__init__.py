@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from . import couette, dam_break, poiseuille, taylor_green
+from . import cavity, couette, dam_break, poiseuille, taylor_green
 
 CASES: dict[str, ModuleType] = {
-    m.NAME: m for m in (taylor_green, poiseuille, couette, dam_break)
+    m.NAME: m for m in (taylor_green, poiseuille, couette, cavity, dam_break)
 }
 
 

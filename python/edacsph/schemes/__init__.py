@@ -6,9 +6,15 @@ from typing import Any
 
 from .base import Scheme
 from .edac import EDAC, EDACTV
+from .tvf import TVF
 from .wcsph import WCSPH
 
-SCHEMES: dict[str, type[Scheme]] = {"edac": EDAC, "edac-tv": EDACTV, "wcsph": WCSPH}
+SCHEMES: dict[str, type[Scheme]] = {
+    "edac": EDAC,
+    "edac-tv": EDACTV,
+    "tvf": TVF,
+    "wcsph": WCSPH,
+}
 
 
 def get(name: str | Scheme, **options: Any) -> Scheme:
@@ -24,4 +30,4 @@ def names() -> list[str]:
     return list(SCHEMES)
 
 
-__all__ = ["EDAC", "EDACTV", "SCHEMES", "Scheme", "WCSPH", "get", "names"]
+__all__ = ["EDAC", "EDACTV", "SCHEMES", "TVF", "WCSPH", "Scheme", "get", "names"]
