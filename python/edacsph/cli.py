@@ -93,6 +93,22 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     run.set_defaults(func=_run)
 
+    run.add_argument("--no-plots", dest="plots", action="store_false",
+                     help="do not write the figures at the end of the run")
+
+    plot = sub.add_parser("plot", help="write the figures of a run directory")
+    plot.add_argument("directory")
+    plot.add_argument("--quantity", action="append", dest="quantities",
+                      help="colour fields by p, speed, vorticity or a property (repeatable)")
+    plot.set_defaults(func=_plot)
+
+    anim = sub.add_parser("animate", help="write an animation of a run (mp4, or gif without ffmpeg)")
+    anim.add_argument("directory")
+    anim.add_argument("--quantity", default="p")
+    anim.add_argument("--fps", type=_positive_int, default=10)
+    anim.add_argument("-o", "--output")
+    anim.set_defaults(func=_animate)
+
     cases = sub.add_parser("cases", help="list the cases with their defaults")
     cases.set_defaults(func=_cases)
 
@@ -158,7 +174,30 @@ def _run(args: argparse.Namespace) -> int:
               f"{len(info.snapshots)} snapshots")
         if errs:
             print("edacsph: errors against the reference: "
-                  + ", ".join(f"{k} = {v:.4g}" for k, v in errs.items()))
+                  + ", ".join(f"{k} = {v:.4g}" for k, v in errs.items()
+                              if isinstance(v, (int, float))))
+    if args.plots:
+        from .analysis.plots import plot_run
+
+        paths = plot_run(outdir)
+        if not args.quiet:
+            print(f"edacsph: figures: {', '.join(str(p) for p in paths)}")
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from .analysis.plots import plot_run
+
+    qs = tuple(args.quantities) if args.quantities else ("p", "speed")
+    for p in plot_run(args.directory, qs):
+        print(p)
+    return 0
+
+
+def _animate(args: argparse.Namespace) -> int:
+    from .analysis.plots import animate_run
+
+    print(animate_run(args.directory, args.quantity, args.output, args.fps))
     return 0
 
 

@@ -126,3 +126,36 @@ def interpolate_arrays(arrays: Mapping[str, Any], points: Any, props: Iterable[s
     res = interpolate(q, np.concatenate(xs), np.concatenate(vs), h=h, kernel=kernel,
                       volumes=np.concatenate(vols), **box)
     return {p: res[:, c] for c, p in enumerate(props)}
+
+
+def vorticity(snap: Mapping[str, Any]) -> np.ndarray:
+    """SPH vorticity of the fluid in a 2D snapshot (dict from :func:`edacsph.io.read_snapshot`):
+    omega_i = sum_j V_j [(v_j - v_i) dW/dx_i - (u_j - u_i) dW/dy_i] over fluid neighbours,
+    V_j = m_j/rho_j, minimum image on periodic axes. Near walls and free surfaces the truncated
+    support biases it (no correction is applied)."""
+    from ..kernels import Kernel
+    from ..neighbors import find_neighbors
+
+    if snap.get("dim", 2) != 2:
+        raise ValueError("vorticity: 2D snapshots only")
+    f = snap["arrays"]["fluid"]
+    P = snap["params"]
+    k = Kernel(P.get("kernel", "quintic"), 2)
+    h = float(P["h"])
+    pts = np.column_stack([f["x"], f["y"]])
+    lo, hi = np.asarray(snap["lo"], float), np.asarray(snap["hi"], float)
+    per = [bool(p) for p in snap["periodic"]]
+    nl = find_neighbors(pts, k.radius(h), lo, hi, per, include_self=False)
+    i = nl.query_point_indices
+    j = nl.indices.astype(np.int64)
+    xij = pts[i] - pts[j]
+    for a in range(2):
+        if per[a]:
+            L = hi[a] - lo[a]
+            xij[:, a] -= L * np.round(xij[:, a] / L)
+    g = k.gradient(xij, h)
+    V = f["m"] / f["rho"]
+    dv = f["v"][j] - f["v"][i]
+    du = f["u"][j] - f["u"][i]
+    contrib = V[j] * (dv * g[:, 0] - du * g[:, 1])
+    return np.bincount(i, weights=contrib, minlength=len(pts))

@@ -23,6 +23,7 @@ from ..scene import Scene, lattice
 
 NAME = "cavity"
 DESCRIPTION = "lid-driven square cavity from rest, steady centreline profiles vs Ghia et al. (1982)"
+DEFAULT_SCHEME = "edac-tv"
 DEFAULTS = dict(nx=50, re=100.0, U=1.0, L=1.0, rho0=1.0, tf=10.0)
 
 

@@ -79,6 +79,8 @@ def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:
 def list_snapshots(directory: str | os.PathLike) -> list[Path]:
     """Snapshot files in a run directory, in step order."""
     d = Path(directory)
+    if not d.is_dir():
+        raise ValueError(f"{d}: no such run directory")
     found = [(int(m["step"]), p) for p in d.iterdir() if (m := _SNAP.match(p.name))]
     return [p for _, p in sorted(found)]
 

@@ -1,0 +1,222 @@
+"""Figures of a run directory: fields coloured by a quantity, and each case's comparison with its
+reference (decay against the exact solution, profiles against the series, centrelines against
+Ghia, the surge front against the experiments). Used by ``edacsph plot DIR`` and after each
+``edacsph run``; importable for notebooks.
+
+Everything draws on matplotlib's Agg canvas (no pyplot state, no display needed).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..io.hdf5 import list_snapshots, read_snapshot
+
+__all__ = ["plot_field", "plot_run", "field_values", "case_comparison", "animate_run"]
+
+
+def _figure(w: float = 6.0, h: float = 4.5):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(w, h))
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def field_values(snap: dict[str, Any], quantity: str) -> np.ndarray:
+    """``p`` (pressure), ``speed``, ``vorticity`` (SPH estimate) or any stored property."""
+    f = snap["arrays"]["fluid"]
+    if quantity == "speed":
+        return np.hypot(f["u"], f["v"])
+    if quantity == "vorticity":
+        from .interpolate import vorticity
+
+        return vorticity(snap)
+    if quantity not in f:
+        raise ValueError(f"unknown quantity {quantity!r}: use p, speed, vorticity or one of "
+                         f"{sorted(f)}")
+    return np.asarray(f[quantity])
+
+
+def plot_field(snap_or_path: Any, path: str | os.PathLike, quantity: str = "p",
+               show_walls: bool = True) -> Path:
+    """Scatter the fluid particles of one snapshot coloured by ``quantity``; walls in grey."""
+    snap = read_snapshot(snap_or_path) if not isinstance(snap_or_path, dict) else snap_or_path
+    f = snap["arrays"]["fluid"]
+    vals = field_values(snap, quantity)
+    fig = _figure(6.4, 5.0)
+    ax = fig.add_subplot(111)
+    dx = snap["params"].get("dx", 0.02)
+    span = max(np.ptp(f["x"]), np.ptp(f["y"]), dx)
+    size = max(0.5, 4.0 * (dx / span) * 100) ** 2 / 4
+    if show_walls and "wall" in snap["arrays"]:
+        w = snap["arrays"]["wall"]
+        ax.scatter(w["x"], w["y"], s=size, c="0.75", linewidths=0)
+    sc = ax.scatter(f["x"], f["y"], c=vals, s=size, cmap="viridis", linewidths=0)
+    fig.colorbar(sc, ax=ax, label=quantity)
+    ax.set_aspect("equal")
+    ax.set_title(f"{snap['case']} ({snap['scheme']}), t = {snap['t']:.4g}")
+    fig.savefig(path, dpi=110)
+    return Path(path)
+
+
+def _series(files: list[Path]) -> list[dict[str, Any]]:
+    return [read_snapshot(p) for p in files]
+
+
+def case_comparison(run_dir: str | os.PathLike, out: str | os.PathLike) -> Path | None:
+    """The case's comparison with its reference, or None for a case without one."""
+    files = list_snapshots(run_dir)
+    if not files:
+        raise ValueError(f"{run_dir}: no snapshots found")
+    case = read_snapshot(files[-1])["case"]
+    fn = _COMPARISONS.get(case)
+    return fn(files, Path(out)) if fn else None
+
+
+def _taylor_green(files: list[Path], out: Path) -> Path:
+    from ..cases import taylor_green as tg
+
+    snaps = _series(files)
+    P = snaps[0]["params"]
+    t = np.array([s["t"] for s in snaps])
+    umax = np.array([np.hypot(s["arrays"]["fluid"]["u"], s["arrays"]["fluid"]["v"]).max()
+                     for s in snaps])
+    tt = np.linspace(0, t.max(), 200)
+    fig = _figure()
+    ax = fig.add_subplot(111)
+    ax.semilogy(tt, P["U"] * np.exp(tg.decay_rate(P["nu"], P["L"]) * tt), "k-", label="exact")
+    ax.semilogy(t, umax, "o", label=f"edacsph {snaps[0]['scheme']}")
+    ax.set_xlabel("t")
+    ax.set_ylabel("max |u|")
+    ax.legend()
+    ax.set_title(f"Taylor-Green decay, Re = {P['Re']:g}, dx = {P['dx']:.3g}")
+    fig.savefig(out, dpi=110)
+    return out
+
+
+def _channel(files: list[Path], out: Path) -> Path:
+    from ..cases import couette, poiseuille
+
+    snaps = _series(files)
+    case = snaps[0]["case"]
+    P = snaps[0]["params"]
+    pick = snaps if len(snaps) <= 6 else [snaps[i] for i in np.linspace(0, len(snaps) - 1, 6).astype(int)]
+    fig = _figure()
+    ax = fig.add_subplot(111)
+    y = np.linspace(0, P["L"], 200)
+    for k, s in enumerate(pick):
+        f = s["arrays"]["fluid"]
+        if case == "poiseuille":
+            ue, scale = poiseuille.exact(y, s["t"], P["fx"], P["nu"], P["L"]), P["umax"]
+        else:
+            ue, scale = couette.exact(y, s["t"], P["U"], P["nu"], P["L"]), P["U"]
+        colour = f"C{k}"
+        ax.plot(ue / scale, y, "-", color=colour, lw=1)
+        ax.plot(f["u"] / scale, f["y"], ".", color=colour, ms=3, label=f"t = {s['t']:.3g}")
+    ax.set_xlabel("u / U")
+    ax.set_ylabel("y")
+    ax.legend(fontsize=8)
+    ax.set_title(f"{case}: particles (dots) and series solution (lines)")
+    fig.savefig(out, dpi=110)
+    return out
+
+
+def _cavity(files: list[Path], out: Path) -> Path:
+    from .cavity import average_profiles, plot_centrelines
+
+    prof = average_profiles(files[0].parent, last=min(5, len(files)))
+    return Path(plot_centrelines(prof, out, re=prof.get("Re")))
+
+
+def _dam_break(files: list[Path], out: Path) -> Path:
+    from ..cases import dam_break as db
+
+    snaps = _series(files)
+    P = snaps[0]["params"]
+    T = [s["t"] * np.sqrt(2 * P["gravity"] / P["W"]) for s in snaps]
+    Z = [(s["arrays"]["fluid"]["x"].max() + 0.5 * P["dx"]) / P["W"] for s in snaps]
+    fig = _figure()
+    ax = fig.add_subplot(111)
+    ko, mm = db.reference("koshizuka_oka"), db.reference("martin_moyce")
+    ax.plot(ko[:, 0], ko[:, 1], "ks", label="Koshizuka & Oka (1996)")
+    ax.plot(mm[:, 0], mm[:, 1], "k^", mfc="none", label="Martin & Moyce (1952)")
+    ax.plot(T, Z, "-", label=f"edacsph {snaps[0]['scheme']}, dx = {P['dx']:.3g}")
+    ax.set_xlabel("T = t sqrt(2g/W)")
+    ax.set_ylabel("Z / W (surge front)")
+    ax.set_xlim(0, max(3.5, max(T)))
+    ax.set_ylim(1, 4.2)
+    ax.legend()
+    fig.savefig(out, dpi=110)
+    return out
+
+
+_COMPARISONS = {"taylor_green": _taylor_green, "poiseuille": _channel, "couette": _channel,
+                "cavity": _cavity, "dam_break": _dam_break}
+
+
+def plot_run(run_dir: str | os.PathLike, quantities: tuple[str, ...] = ("p", "speed")) -> list[Path]:
+    """All figures of a run directory, written into it: the last snapshot coloured by each
+    quantity, the dam break also near t = 0.6, and the case's comparison. Returns the paths."""
+    d = Path(run_dir)
+    files = list_snapshots(d)
+    if not files:
+        raise ValueError(f"{d}: no snapshots found")
+    last = read_snapshot(files[-1])
+    written = [plot_field(last, d / f"{last['case']}_{q}.png", q) for q in quantities]
+    if last["case"] == "dam_break":
+        times = [read_snapshot(p)["t"] for p in files]
+        k = int(np.argmin(np.abs(np.array(times) - 0.6)))
+        written.append(plot_field(files[k], d / "dam_break_p_t0.6.png", "p"))
+    comp = case_comparison(d, d / f"{last['case']}_comparison.png")
+    if comp is not None:
+        written.append(comp)
+    return written
+
+
+def animate_run(run_dir: str | os.PathLike, quantity: str = "p", out: str | os.PathLike | None = None,
+                fps: int = 10) -> Path:
+    """An animation of the fluid coloured by ``quantity`` over all snapshots: mp4 where ffmpeg
+    exists, else an animated gif (Pillow, which matplotlib brings)."""
+    import shutil
+
+    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+
+    d = Path(run_dir)
+    files = list_snapshots(d)
+    if not files:
+        raise ValueError(f"{d}: no snapshots found")
+    use_mp4 = shutil.which("ffmpeg") is not None
+    out = Path(out) if out else d / f"{read_snapshot(files[0])['case']}_{quantity}.{'mp4' if use_mp4 else 'gif'}"
+    first = read_snapshot(files[0])
+    vals = [field_values(read_snapshot(p), quantity) for p in files]
+    lo = min(float(v.min()) for v in vals)
+    hi = max(float(v.max()) for v in vals)
+    fig = _figure(6.4, 5.0)
+    ax = fig.add_subplot(111)
+    f0 = first["arrays"]["fluid"]
+    sc = ax.scatter(f0["x"], f0["y"], c=vals[0], s=4, cmap="viridis", vmin=lo, vmax=hi,
+                    linewidths=0)
+    fig.colorbar(sc, ax=ax, label=quantity)
+    ax.set_aspect("equal")
+    box = first.get("lo"), first.get("hi")
+    if box[0] is not None:
+        ax.set_xlim(box[0][0], box[1][0])
+        ax.set_ylim(box[0][1], box[1][1])
+
+    def frame(k: int):
+        s = read_snapshot(files[k])
+        f = s["arrays"]["fluid"]
+        sc.set_offsets(np.column_stack([f["x"], f["y"]]))
+        sc.set_array(vals[k])
+        ax.set_title(f"{s['case']}, t = {s['t']:.4g}")
+        return (sc,)
+
+    anim = FuncAnimation(fig, frame, frames=len(files), blit=False)
+    anim.save(str(out), writer=FFMpegWriter(fps=fps) if use_mp4 else PillowWriter(fps=fps))
+    return out

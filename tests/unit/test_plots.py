@@ -1,0 +1,58 @@
+"""edacsph plot / animate write the figures a user of each case wants."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import edacsph
+from edacsph import cases, cli
+from edacsph.analysis.interpolate import vorticity
+from edacsph.analysis.plots import animate_run, plot_run
+from edacsph.io import list_snapshots, read_snapshot
+
+RUNS = [
+    ("taylor_green", dict(nx=12), "edac-tv", 0.05),
+    ("couette", dict(nx=8, layers=3), "edac", 2.0),
+    ("dam_break", dict(nx=6), "edac", 0.1),
+    ("cavity", dict(nx=10), "edac-tv", 0.1),
+]
+
+
+@pytest.mark.parametrize("case,make,scheme,tf", RUNS, ids=[r[0] for r in RUNS])
+def test_plot_run_writes_fields_and_comparison(tmp_path, case, make, scheme, tf):
+    scene = cases.get(case).make(**make)
+    opts = cases.scheme_options(case, scheme)
+    edacsph.Simulation(scene, scheme, tf=tf, output_dir=tmp_path, pfreq=20, **opts).run()
+    paths = plot_run(tmp_path, ("p", "speed", "vorticity"))
+    names = {p.name for p in paths}
+    assert f"{case}_comparison.png" in names and f"{case}_vorticity.png" in names
+    for p in paths:
+        assert p.stat().st_size > 5000 and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_vorticity_of_taylor_green_matches_exact():
+    """omega = 2 k U cos(kx) cos(ky) at t = 0, k = 2 pi: the SPH estimate on the lattice is within
+    3 % of the peak (periodic box: full support everywhere). Measured: 2.0 % at nx = 30, the
+    kernel's smoothing of a wave with k h = 0.21."""
+    scene = cases.get("taylor_green").make(nx=30)
+    sim = edacsph.Simulation(scene, "edac-tv", tf=0.0, output_dir=None)
+    snap = dict(arrays={"fluid": {p: scene.fluid[p] for p in scene.fluid.properties}},
+                params=sim.all_params(), lo=scene.lo, hi=scene.hi, periodic=scene.periodic, dim=2)
+    w = vorticity(snap)
+    k = 2 * np.pi
+    exact = 2 * k * np.cos(k * scene.fluid.x) * np.cos(k * scene.fluid.y)
+    assert np.abs(w - exact).max() < 0.03 * np.abs(exact).max()
+
+
+def test_cli_plot_and_animate(tmp_path, capsys):
+    assert cli.main(["run", "taylor_green", "--nx", "10", "--tf", "0.02", "--pfreq", "5", "-d",
+                     str(tmp_path), "-q", "--no-plots"]) == 0
+    assert not list(tmp_path.glob("*.png"))
+    assert cli.main(["plot", str(tmp_path)]) == 0
+    assert list(tmp_path.glob("*.png"))
+    out = tmp_path / "movie.gif"
+    p = animate_run(tmp_path, "speed", out)
+    assert p.exists() and p.stat().st_size > 1000
+    assert read_snapshot(list_snapshots(tmp_path)[-1])["t"] == pytest.approx(0.02)
+    assert cli.main(["plot", str(tmp_path / "empty")]) == 2
