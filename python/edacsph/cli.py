@@ -88,6 +88,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--alpha", type=_nonneg_float, help="EDAC alpha (nu_edac = alpha h c0/8)")
     run.add_argument("--form", choices=["journal", "seed"], help="EDAC form")
     run.add_argument("--perturb", type=_nonneg_float, help="random lattice perturbation / dx")
+    run.add_argument("--fields", help="comma-separated properties to write (positions always); "
+                     "the snapshots are then not restartable")
+    run.add_argument("--float32", action="store_true",
+                     help="write single precision (smaller; not restartable)")
     run.add_argument("--restart-file", dest="restart_file",
                      help="continue from this snapshot (same case; scheme and settings from it)")
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
@@ -161,7 +165,8 @@ def _run(args: argparse.Namespace) -> int:
     tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
     outdir = args.directory or f"{case.NAME}_output"
     sim = Simulation(scene, scheme, tf=tf, dt=args.dt, output_dir=outdir, pfreq=args.pfreq,
-                     max_steps=args.max_steps, threads=args.threads, quiet=args.quiet)
+                     max_steps=args.max_steps, threads=args.threads, quiet=args.quiet,
+                     output_fields=args.fields, output_float32=args.float32)
     if not args.quiet:
         print(f"edacsph: {case.NAME} with {scheme.name}: {len(scene.fluid)} fluid particles, "
               f"{0 if scene.wall is None else len(scene.wall)} wall particles, dt = {sim.dt:.4g}, "

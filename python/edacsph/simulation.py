@@ -14,6 +14,7 @@ from . import _core
 from . import schemes as _schemes
 from .progress import Progress
 from .io.hdf5 import FORMAT_VERSION, snapshot_name, write_snapshot
+from .io.xdmf import write_xdmf
 from .scene import Scene
 
 
@@ -68,7 +69,8 @@ class Simulation:
     def __init__(self, scene: Scene, scheme: Any = "edac", *, tf: float, dt: float | None = None,
                  output_dir: str | Path | None = None, pfreq: int = 100,
                  max_steps: int | None = None, threads: int | None = None,
-                 reorder_every: int = 25, quiet: bool = True, _restart: dict | None = None,
+                 reorder_every: int = 25, quiet: bool = True, output_fields: Any = None,
+                 output_float32: bool = False, xdmf: bool = True, _restart: dict | None = None,
                  **scheme_options: Any) -> None:
         self.scene = scene
         self.scheme = _schemes.get(scheme, **scheme_options)
@@ -88,6 +90,15 @@ class Simulation:
         self.reorder_every = max(int(reorder_every), 1)
         self.quiet = quiet
         self.output_dir = Path(output_dir) if output_dir is not None else None
+        if output_fields is not None:
+            if isinstance(output_fields, str):
+                output_fields = [f.strip() for f in output_fields.split(",") if f.strip()]
+            output_fields = list(output_fields)
+            if not output_fields:
+                raise ValueError("output_fields: give at least one property name")
+        self.output_fields = output_fields
+        self.output_float32 = bool(output_float32)
+        self.xdmf = bool(xdmf)
         self.t = 0.0
         self.step_count = 0
         self.scheme.check_scene(scene)
@@ -97,6 +108,12 @@ class Simulation:
             raise ValueError(f"dt must be a positive finite number, got {dt!r}")
         self.params["dt"] = self.dt
         self._allocate()
+        if self.output_fields is not None:
+            known = set().union(*(pa.properties for pa in scene.arrays().values()))
+            unknown = [f for f in self.output_fields if f not in known]
+            if unknown:
+                raise ValueError(f"output_fields: no particle property {unknown[0]!r} "
+                                 f"(there are: {', '.join(sorted(known))})")
         scene.check_particles()
         if _restart is None:
             self._check_not_in_walls()
@@ -129,6 +146,9 @@ class Simulation:
         for key in ("dim", "scheme", "case", "step", "lo", "hi", "periodic"):
             if key not in snap:
                 raise ValueError(f"{path}: snapshot lacks {key!r}; it cannot be restarted")
+        if not snap.get("restartable", 1):
+            raise ValueError(f"{path}: written with selected fields or float32, so it lacks the "
+                             "full integrator state; it cannot be restarted exactly")
         if snap.get("format_version") != FORMAT_VERSION:
             raise ValueError(f"{path}: snapshot format version {snap.get('format_version')} is "
                              f"not {FORMAT_VERSION}; it cannot be restarted by this version")
@@ -228,7 +248,13 @@ class Simulation:
                            scheme=self.scheme.name, case=sc.case, params=self.all_params(),
                            arrays=sc.arrays(),
                            extra_attrs=dict(lo=np.asarray(sc.lo), hi=np.asarray(sc.hi),
-                                            periodic=np.asarray(sc.periodic, dtype=np.int8)))
+                                            periodic=np.asarray(sc.periodic, dtype=np.int8)),
+                           fields=(self.scheme.restart_fields(sc.dim) if self.output_fields is None
+                                   else self.output_fields),
+                           float32=self.output_float32,
+                           restartable=self.output_fields is None)
+            if self.xdmf:
+                write_xdmf(self.output_dir, sc.case)
         except OSError as exc:
             raise OutputError(
                 f"could not write snapshot {path} at step {self.step_count}, t = {self.t:.6g}: "

@@ -16,6 +16,9 @@ SETUPS = [
     ("taylor_green", "edac", dict(nx=12), dict(form="seed")),
     ("couette", "edac", dict(nx=8, layers=3), {}),
     ("dam_break", "edac", dict(nx=6), dict(hdx=1.3, clamp_wall_pressure=True)),
+    ("cavity", "tvf", dict(nx=10), {}),
+    ("poiseuille", "wcsph", dict(nx=8, layers=3), {}),
+    ("taylor_green", "wcsph", dict(nx=12), {}),
 ]
 
 
@@ -37,6 +40,26 @@ def test_restart_is_bitwise(tmp_path, case, scheme, make, opts):
     for name in a["arrays"]:
         for prop, values in a["arrays"][name].items():
             np.testing.assert_array_equal(values, b["arrays"][name][prop], err_msg=f"{name}.{prop}")
+    # and the live state of both runs, every property (not only what the files hold)
+    for name, pa in sim.scene.arrays().items():
+        other = sim2.scene.arrays()[name]
+        for prop in pa.properties:
+            if prop in other:
+                np.testing.assert_array_equal(pa[prop], other[prop], err_msg=f"live {name}.{prop}")
+
+
+def test_selected_fields_or_float32_are_not_restartable(tmp_path):
+    scene = cases.get("taylor_green").make(nx=10)
+    edacsph.Simulation(scene, "edac-tv", tf=1e-3, output_dir=tmp_path, output_fields=["u", "p"],
+                       output_float32=True).run()
+    snap = list_snapshots(tmp_path)[-1]
+    with h5py.File(snap) as f:
+        assert set(f["fluid"]) == {"x", "y", "u", "p"} and f["fluid/u"].dtype == np.float32
+        assert f.attrs["restartable"] == 0
+    with pytest.raises(ValueError, match="cannot be restarted exactly"):
+        edacsph.Simulation.restart(snap, tf=1.0)
+    with pytest.raises(ValueError, match="no particle property 'vort'"):
+        edacsph.Simulation(scene, "edac-tv", tf=1.0, output_dir=tmp_path, output_fields=["vort"])
 
 
 def test_cli_restart(tmp_path, capsys):

@@ -1,5 +1,6 @@
 """Reading and writing snapshots (HDF5). See docs/output.md for the layout."""
 
 from .hdf5 import list_snapshots, read_snapshot, write_snapshot
+from .xdmf import write_xdmf
 
-__all__ = ["list_snapshots", "read_snapshot", "write_snapshot"]
+__all__ = ["list_snapshots", "read_snapshot", "write_snapshot", "write_xdmf"]

@@ -26,9 +26,17 @@ def snapshot_name(case: str, step: int) -> str:
 
 def write_snapshot(path: str | os.PathLike, *, t: float, step: int, dim: int, scheme: str,
                    case: str, params: dict[str, Any], arrays: dict[str, Any],
-                   extra_attrs: dict[str, Any] | None = None) -> Path:
+                   extra_attrs: dict[str, Any] | None = None, fields: Any = None,
+                   float32: bool = False, restartable: bool | None = None) -> Path:
     """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
-    rename): a reader never sees a partial file under the final name."""
+    rename): a reader never sees a partial file under the final name.
+
+    ``fields``: write only these properties (positions always): a list for every array, or a
+    dict {array name: list}; ``float32``: single precision. ``restartable`` is recorded as an
+    attribute (default: True only for all fields in float64).
+    """
+    if restartable is None:
+        restartable = fields is None and not float32
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
@@ -40,12 +48,17 @@ def write_snapshot(path: str | os.PathLike, *, t: float, step: int, dim: int, sc
             f.attrs["case"] = str(case)
             f.attrs["params"] = json.dumps(params, sort_keys=True, default=_jsonable)
             f.attrs["format_version"] = FORMAT_VERSION
+            f.attrs["restartable"] = int(bool(restartable) and not float32)
             for k, v in (extra_attrs or {}).items():
                 f.attrs[k] = v
+            dtype = np.float32 if float32 else np.float64
             for name, pa in arrays.items():
                 g = f.create_group(name)
-                for prop in pa.properties:
-                    data = np.asarray(pa[prop], dtype=np.float64)
+                want = fields.get(name) if isinstance(fields, dict) else fields
+                keep = pa.properties if want is None else [
+                    p for p in pa.properties if p in want or p in ("x", "y", "z")]
+                for prop in keep:
+                    data = np.asarray(pa[prop], dtype=dtype)
                     # Lossless gzip keeps snapshots restartable bit for bit; byte shuffling was
                     # measured to compress SPH fields worse, so it is off.
                     g.create_dataset(prop, data=data, compression="gzip" if len(data) else None,

@@ -103,6 +103,32 @@ class Scheme(ABC):
     def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
         """Advance the fluid by dt from time t."""
 
+    #: fluid / wall properties beyond positions, velocities, m, rho, p and the accelerations that
+    #: a restart needs (the integrator's stored rates, frozen values); set by subclasses
+    restart_fluid: tuple[str, ...] = ()
+    restart_wall: tuple[str, ...] = ()
+
+    def restart_fields(self, dim: int) -> dict[str, list[str]]:
+        """Per particle array, the properties a snapshot must hold for an exact restart; the rest
+        (integrator scratch, number density, wall pressure, ...) is recomputed before use."""
+        base = list(("x", "y", "z")[:dim]) + list(("u", "v", "w")[:dim]) + ["m", "rho", "p"]
+        return {
+            "fluid": base + list(("au", "av", "aw")[:dim]) + _expand(self.restart_fluid, dim),
+            "wall": base + _expand(self.restart_wall, dim),
+        }
+
     def evolved(self) -> list[str]:
         """Fluid properties checked for NaN every step."""
         return ["x", "y", "u", "v", "p"]
+
+
+def _expand(names: tuple[str, ...], dim: int) -> list[str]:
+    """'a*' stands for the dim components of a vector property (auhat -> auhat, avhat[, awhat])."""
+    out: list[str] = []
+    for n in names:
+        if n.endswith("*"):
+            stem = n[:-1]
+            out += [stem.replace("@", c) for c in ("u", "v", "w")[:dim]]
+        else:
+            out.append(n)
+    return out

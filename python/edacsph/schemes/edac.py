@@ -27,6 +27,7 @@ FORMS = ("journal", "seed")
 
 class EDAC(Scheme):
     name = "edac"
+    restart_fluid = ("ap",)
 
     def __init__(self, form: str = "journal", alpha: float = 0.5, kernel: str = "quintic",
                  hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0,
@@ -89,6 +90,7 @@ class EDACTV(EDAC):
     """
 
     name = "edac-tv"
+    restart_fluid = ("ap", "a@hat*")
 
     def __init__(self, pb_factor: float = 1.0, alpha: float = 0.5, kernel: str = "quintic",
                  hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0,

@@ -63,6 +63,9 @@ class TVF(Scheme):
             raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")
         self.pb_factor = float(pb_factor)
 
+    restart_fluid = ("a@hat*",)
+    restart_wall = ("sigma",)  # frozen at its lattice value
+
     def fluid_properties(self, dim: int) -> dict[str, float]:
         props = dict(p=0.0, sigma=0.0)
         for names in (("au", "av", "aw"), ("uhat", "vhat", "what"), ("auhat", "avhat", "awhat")):

@@ -91,6 +91,8 @@ class WCSPH(Scheme):
         self.dim = 2
 
     # -- properties ----------------------------------------------------------------------------
+    restart_fluid = ("arho",)
+
     def fluid_properties(self, dim: int) -> dict[str, float]:
         props = dict(p=0.0, cs=0.0, arho=0.0, rho0s=0.0)
         for names in (("au", "av", "aw"), ("x0", "y0", "z0"), ("u0", "v0", "w0")):

@@ -1,0 +1,173 @@
+"""Stability map: every scheme on every case at hard settings, with measured indicators.
+
+    python benchmarks/stability_map.py [--nx 32] [--out docs/figures/stability_map]
+
+Runs (each in its own process, with a time limit):
+  Taylor-Green to t = 5 at Re = 100 and Re = 1000 on a perturbed lattice (perturb = 0.1 dx),
+  the lid-driven cavity at Re = 1000 and Re = 10000 (to t = 5), the dam break (to t = 1).
+Indicators, all at the end of the run (or the last good step):
+  status         stable | blow-up (NaN or escape, with the step) | refused (before the run) | timeout
+  p_noise        RMS of p minus its Shepard-smoothed value, over rho0 U^2
+  min_dist       minimum distance between two fluid particles, over dx
+  void_frac      fraction of fluid particles with fewer than half the neighbours of the lattice
+                 (free-surface particles count too: compare with the initial value)
+  energy_drift   |KE / KE_expected - 1| for Taylor-Green (exact decay); KE growth factor max/initial
+                 elsewhere is given as ke_ratio
+Writes OUT.csv, OUT.md and OUT.png.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+SCHEMES = ["edac", "edac-tv", "tvf", "wcsph"]
+RUNS = [
+    ("taylor_green", "TG Re=100 perturbed, t=5", dict(re=100.0, perturb=0.1), 5.0),
+    ("taylor_green", "TG Re=1000 perturbed, t=5", dict(re=1000.0, perturb=0.1), 5.0),
+    ("cavity", "cavity Re=1000, t=5", dict(re=1000.0), 5.0),
+    ("cavity", "cavity Re=10000, t=5", dict(re=10000.0), 5.0),
+    ("dam_break", "dam break, t=1", dict(), 1.0),
+]
+
+WORKER = r'''
+import json, sys, numpy as np
+import edacsph
+from edacsph import cases, find_pairs, find_neighbors
+case, scheme, make, tf, nx = json.loads(sys.argv[1])
+mod = cases.get(case)
+make = dict(make)
+make["nx"] = nx if case != "dam_break" else max(nx // 2, 8)
+sch = edacsph.schemes.get(scheme, **cases.scheme_options(case, scheme))
+import inspect
+if "layers" in inspect.signature(mod.make).parameters:
+    make["layers"] = sch.wall_layers()
+scene = mod.make(**make)
+out = dict(status="stable", detail="")
+try:
+    sim = edacsph.Simulation(scene, sch, tf=tf)
+except ValueError as exc:
+    print(json.dumps(dict(status="refused", detail=str(exc)[:160]))); sys.exit(0)
+f = scene.fluid
+def ke(): return 0.5 * float(np.sum(f.m * (f.u**2 + f.v**2)))
+def counts():
+    pts = np.column_stack([f.x, f.y])
+    nl = find_neighbors(pts, sim.scheme.kernel.radius(sim.params["h"]), scene.lo, scene.hi, scene.periodic)
+    return nl.counts
+c0 = counts(); full = np.median(c0)
+ke0 = ke(); ke_max = ke0
+t_out = np.linspace(0, tf, 21)[1:]
+try:
+    for t in t_out:
+        sim.tf = t; sim.run(); ke_max = max(ke_max, ke())
+except edacsph.BlowUpError as exc:
+    out.update(status="blow-up", detail=str(exc)[:160])
+P = scene.params; U = P["U"]; dx = scene.dx
+pts = np.column_stack([f.x, f.y])
+ok = np.isfinite(pts).all()
+if ok:
+    i, j = find_pairs(pts, 2 * dx, scene.lo, scene.hi, scene.periodic)
+    d = pts[i] - pts[j]
+    for a in range(2):
+        if scene.periodic[a]:
+            L = scene.hi[a] - scene.lo[a]; d[:, a] -= L * np.round(d[:, a] / L)
+    out["min_dist"] = float(np.sqrt((d**2).sum(1)).min() / dx) if len(i) else float("nan")
+    cn = counts()
+    out["void_frac"] = float(np.mean(cn < 0.5 * full)); out["void_frac0"] = float(np.mean(c0 < 0.5 * full))
+    # pressure noise: p minus its Shepard mean over neighbours, RMS, over rho0 U^2
+    nl = find_neighbors(pts, sim.scheme.kernel.radius(sim.params["h"]), scene.lo, scene.hi, scene.periodic)
+    q = nl.query_point_indices; jj = nl.indices.astype(int)
+    pbar = np.bincount(q, weights=f.p[jj], minlength=len(f)) / np.maximum(nl.counts, 1)
+    out["p_noise"] = float(np.sqrt(np.mean((f.p - pbar) ** 2)) / (P["rho0"] * U * U))
+out["ke_ratio"] = ke_max / ke0 if ke0 > 0 else float("nan")
+if case == "taylor_green" and ok:
+    b = -8 * np.pi**2 * P["nu"] / P["L"] ** 2
+    out["energy_drift"] = abs(ke() / (ke0 * np.exp(2 * b * sim.t)) - 1)
+out["t_end"] = sim.t; out["steps"] = sim.step_count
+print(json.dumps(out))
+'''
+
+
+def run_one(case, scheme, make, tf, nx, timeout):
+    t0 = time.time()
+    try:
+        p = subprocess.run([sys.executable, "-c", WORKER, json.dumps([case, scheme, make, tf, nx])],
+                           capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return dict(status="timeout", detail=f"over {timeout} s"), time.time() - t0
+    if p.returncode != 0:
+        return dict(status="crash", detail=p.stderr.strip().splitlines()[-1][:160]), time.time() - t0
+    return json.loads(p.stdout.strip().splitlines()[-1]), time.time() - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--nx", type=int, default=32)
+    ap.add_argument("--timeout", type=float, default=900)
+    ap.add_argument("--schemes", nargs="+", default=SCHEMES)
+    ap.add_argument("--out", default="docs/figures/stability_map")
+    args = ap.parse_args()
+    rows = []
+    for case, label, make, tf in RUNS:
+        for scheme in args.schemes:
+            res, wall = run_one(case, scheme, make, tf, args.nx, args.timeout)
+            row = dict(run=label, scheme=scheme, wall_s=round(wall, 1), **res)
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    keys = ["run", "scheme", "status", "p_noise", "min_dist", "void_frac", "void_frac0",
+            "energy_drift", "ke_ratio", "t_end", "steps", "wall_s", "detail"]
+    with open(out.with_suffix(".csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    def fmt(v):
+        return f"{v:.3g}" if isinstance(v, float) else ("" if v is None else str(v))
+    lines = [f"Stability map (nx = {args.nx}; command: python benchmarks/stability_map.py --nx {args.nx})", "",
+             "| run | scheme | status | p noise | min dist/dx | void frac (initial) | energy drift | KE max/initial | t end | detail |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['run']} | {r['scheme']} | {r['status']} | {fmt(r.get('p_noise'))} | "
+                     f"{fmt(r.get('min_dist'))} | {fmt(r.get('void_frac'))} ({fmt(r.get('void_frac0'))}) | "
+                     f"{fmt(r.get('energy_drift'))} | {fmt(r.get('ke_ratio'))} | {fmt(r.get('t_end'))} | "
+                     f"{r.get('detail', '').replace('|', '/')} |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    _figure(rows, args.schemes, out.with_suffix(".png"))
+
+
+def _figure(rows, schemes, path):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    labels = list(dict.fromkeys(r["run"] for r in rows))
+    colour = {"stable": "#4caf50", "blow-up": "#e53935", "refused": "#9e9e9e", "timeout": "#ff9800",
+              "crash": "#000000"}
+    fig = Figure(figsize=(9, 4.5))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(111)
+    for r in rows:
+        x, y = schemes.index(r["scheme"]), labels.index(r["run"])
+        ax.add_patch(__import__("matplotlib.patches", fromlist=["Rectangle"]).Rectangle(
+            (x - 0.5, y - 0.5), 1, 1, color=colour.get(r["status"], "white")))
+        txt = r["status"]
+        if "p_noise" in r:
+            txt += f"\np noise {r['p_noise']:.2g}\nmin d {r.get('min_dist', float('nan')):.2f} dx"
+        ax.text(x, y, txt, ha="center", va="center", fontsize=7)
+    ax.set_xlim(-0.5, len(schemes) - 0.5)
+    ax.set_ylim(-0.5, len(labels) - 0.5)
+    ax.set_xticks(range(len(schemes)), schemes)
+    ax.set_yticks(range(len(labels)), labels)
+    ax.invert_yaxis()
+    ax.set_title("Stability map: status and indicators at the end of each run")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+if __name__ == "__main__":
+    main()
