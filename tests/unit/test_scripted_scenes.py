@@ -1,0 +1,37 @@
+"""Scenes that are not built-in cases, scripted through the public API only (examples/): each is
+checked against its analytic solution at a small size."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "examples"))
+
+import elliptical_drop  # noqa: E402
+import gresho_chan  # noqa: E402
+
+
+def test_elliptical_drop_semi_axis_follows_the_ode():
+    """nx = 20 (about 310 particles), t = 0.0038: semi-major axis within 1 % of the ODE's 1.4392
+    (measured 0.12 %; 0.10 % at nx = 40, t = 0.0076)."""
+    r = elliptical_drop.run(small=True)
+    assert r["b_exact"] == pytest.approx(1.4392, abs=2e-4)  # the analytic.md table
+    assert r["error"] < 0.01
+
+
+def test_gresho_chan_vortex_holds():
+    """nx = 32, t = 0.2: L1 error of v_phi under 4 % of its mean (measured 2.6 %; 5.4 % at
+    nx = 50, t = 1, the kinks at r = 0.2 and 0.4 being smoothed)."""
+    r = gresho_chan.run(small=True)
+    assert r["l1"] < 0.04
+    assert 0.8 < r["peak"] < 1.0
+
+
+def test_examples_are_short():
+    for name in ("elliptical_drop.py", "gresho_chan.py", "hydrostatic_tank.py"):
+        code = [ln for ln in (Path(__file__).resolve().parents[2] / "examples" / name).read_text()
+                .splitlines() if ln.strip() and not ln.strip().startswith("#")]
+        assert len(code) <= 60, name
