@@ -45,7 +45,7 @@ def chart_case(case: str, rows: list[dict], meta: dict, out: Path, time_key: str
         return None
     fig, axes = plt.subplots(1, len(metrics), figsize=(4.6 * len(metrics), 4.0), squeeze=False)
     schemes = list(dict.fromkeys(r["scheme"] for r in rows))
-    for ax, m in zip(axes[0], metrics):
+    for ax, m in zip(axes[0], metrics, strict=True):
         for s in schemes:
             colour = COLOURS.get(s, None)
             for code, style in (("edacsph", "-"), ("pysph", "--")):

@@ -63,7 +63,8 @@ def app_class(mod):
     from pysph.solver.application import Application
 
     found = [c for _, c in inspect.getmembers(mod, inspect.isclass)
-             if issubclass(c, Application) and c is not Application and c.__module__ == mod.__name__]
+             if issubclass(c, Application) and c is not Application
+             and c.__module__ == mod.__name__]
     if len(found) != 1:
         raise SystemExit(f"pysph_run: cannot find the application class in {mod.__name__}")
     return found[0]
@@ -150,7 +151,8 @@ def main() -> None:
     fluid = [pa for pa in app.particles if pa.name == "fluid"][0]
     walls = [pa for pa in app.particles if pa.name != "fluid"]
     out = dict(run_wall=run_wall, run_cpu=run_cpu, setup_wall=setup_wall, steps=int(solver.count),
-               t=float(solver.t), dt=float(args.dt), n_fluid=int(fluid.get_number_of_particles(real=True)),
+               t=float(solver.t), dt=float(args.dt),
+               n_fluid=int(fluid.get_number_of_particles(real=True)),
                n_wall=sum(pa.get_number_of_particles(real=True) for pa in walls),
                rss_setup_kb=rss_setup, argv=argv, omp_threads=os.environ.get("OMP_NUM_THREADS"),
                example=args.example, scheme=args.scheme)

@@ -64,7 +64,8 @@ RE = {"taylor_green": 100.0, "cavity": 100.0}
 #: the PySPH run that matches (case, edacsph scheme): example module, PySPH scheme, extra flags
 #: (edac-tv is PySPH's EDAC with a background pressure p_b = rho0 c0^2, plain edac is p_b = 0)
 PEERS: dict[tuple[str, str], dict[str, Any]] = {
-    ("taylor_green", "edac-tv"): dict(example="taylor_green", scheme="edac", label="edac (p_b = p0)"),
+    ("taylor_green", "edac-tv"): dict(example="taylor_green", scheme="edac",
+                                      label="edac (p_b = p0)"),
     ("taylor_green", "edac"): dict(example="taylor_green", scheme="edac",
                                    extra=["--pb-factor", "0"], label="edac (p_b = 0)"),
     ("taylor_green", "wcsph"): dict(example="taylor_green", scheme="wcsph", label="wcsph"),
@@ -324,7 +325,6 @@ def pysph_errors(spec: dict[str, Any], arrays: dict[str, Any], t: float) -> dict
     """The case's own errors() on a scene holding PySPH's final particles (params from edacsph's
     scene at the same nx, so that the reference solution is the same)."""
     import numpy as np
-
     from edacsph import cases
     from edacsph.particles import ParticleArray
     from edacsph.scene import Scene
@@ -394,7 +394,8 @@ def run_pysph(python: str, spec: dict[str, Any], peer: dict[str, Any], tf: float
         return rec
     finally:
         if keep:
-            dest = Path(keep) / f"{spec['case']}_{spec['scheme']}_nx{spec['nx']}_{int(time.time()*1e3)}"
+            stamp = int(time.time() * 1e3)
+            dest = Path(keep) / f"{spec['case']}_{spec['scheme']}_nx{spec['nx']}_{stamp}"
             shutil.copytree(outdir, dest, dirs_exist_ok=True)
         shutil.rmtree(outdir, ignore_errors=True)
 
@@ -459,10 +460,13 @@ def summarise(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
                  (case, scheme, nx, "edacsph")]
             p = [r for r in runs if (r["case"], r["scheme"], r["nx"], r["code"]) ==
                  (case, scheme, nx, "pysph")]
-            pairs = [(a, b) for a, b in zip(e, p) if a.get("status") == b.get("status") == "ok"]
+            by_rep = {b.get("rep"): b for b in p}
+            pairs = [(a, by_rep[a.get("rep")]) for a in e if a.get("rep") in by_rep
+                     and a.get("status") == by_rep[a.get("rep")].get("status") == "ok"]
             for what, key in (("throughput_ratio", "particle_steps_per_second"),
                               ("throughput_ratio_cpu", "particle_steps_per_cpu_second")):
-                row[what] = _median([a[key] / b[key] for a, b in pairs if a.get(key) and b.get(key)])
+                row[what] = _median([a[key] / b[key] for a, b in pairs
+                                     if a.get(key) and b.get(key)])
             row["error_ratio"] = {}
             ee, pe = sides["edacsph"]["errors"], sides["pysph"]["errors"]
             for m in METRICS[case]:
@@ -631,8 +635,8 @@ def main(argv: list[str] | None = None) -> int:
             wkey = (tuple(sorted((k, str(v)) for k, v in peer.items() if k != "label")),
                     args.threads)
             if wkey not in warmed:
-                print(f"[pysph] {c} {peer['label']}: {warm_pysph(args.pysph_python, spec, peer, args.threads, args.timeout)}",
-                      flush=True)
+                msg = warm_pysph(args.pysph_python, spec, peer, args.threads, args.timeout)
+                print(f"[pysph] {c} {peer['label']}: {msg}", flush=True)
                 warmed.add(wkey)
         reps = args.repeat_large if nx >= args.large_nx else args.repeat
         for rep in range(reps):
