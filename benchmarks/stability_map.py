@@ -26,7 +26,16 @@ import sys
 import time
 from pathlib import Path
 
-SCHEMES = ["edac", "edac-tv", "tvf", "wcsph"]
+# (column label, scheme name, options): plain WCSPH with no artificial viscosity shows the tensile
+# instability; the confined-flow schemes are forced onto the free surface to measure their failure
+# (by default they refuse it before the run).
+SCHEMES = [
+    ("edac", "edac", {}),
+    ("edac-tv", "edac-tv", {"allow_free_surface": True}),
+    ("tvf", "tvf", {"allow_free_surface": True}),
+    ("wcsph", "wcsph", {}),
+    ("wcsph a=0", "wcsph", {"alpha": 0.0}),
+]
 RUNS = [
     ("taylor_green", "TG Re=100 perturbed, t=5", dict(re=100.0, perturb=0.1), 5.0),
     ("taylor_green", "TG Re=1000 perturbed, t=5", dict(re=1000.0, perturb=0.1), 5.0),
@@ -39,11 +48,12 @@ WORKER = r'''
 import json, sys, numpy as np
 import edacsph
 from edacsph import cases, find_pairs, find_neighbors
-case, scheme, make, tf, nx = json.loads(sys.argv[1])
+case, scheme, extra, make, tf, nx = json.loads(sys.argv[1])
 mod = cases.get(case)
 make = dict(make)
 make["nx"] = nx if case != "dam_break" else max(nx // 2, 8)
-sch = edacsph.schemes.get(scheme, **cases.scheme_options(case, scheme))
+opts = cases.scheme_options(case, scheme); opts.update(extra)
+sch = edacsph.schemes.get(scheme, **opts)
 import inspect
 if "layers" in inspect.signature(mod.make).parameters:
     make["layers"] = sch.wall_layers()
@@ -84,7 +94,7 @@ if ok:
     q = nl.query_point_indices; jj = nl.indices.astype(int)
     pbar = np.bincount(q, weights=f.p[jj], minlength=len(f)) / np.maximum(nl.counts, 1)
     out["p_noise"] = float(np.sqrt(np.mean((f.p - pbar) ** 2)) / (P["rho0"] * U * U))
-out["ke_ratio"] = ke_max / ke0 if ke0 > 0 else float("nan")
+out["ke_ratio"] = ke_max / ke0 if ke0 > 0 else ke() / (0.5 * float(np.sum(f.m)) * U * U)
 if case == "taylor_green" and ok:
     b = -8 * np.pi**2 * P["nu"] / P["L"] ** 2
     out["energy_drift"] = abs(ke() / (ke0 * np.exp(2 * b * sim.t)) - 1)
@@ -93,10 +103,10 @@ print(json.dumps(out))
 '''
 
 
-def run_one(case, scheme, make, tf, nx, timeout):
+def run_one(case, scheme, extra, make, tf, nx, timeout):
     t0 = time.time()
     try:
-        p = subprocess.run([sys.executable, "-c", WORKER, json.dumps([case, scheme, make, tf, nx])],
+        p = subprocess.run([sys.executable, "-c", WORKER, json.dumps([case, scheme, extra, make, tf, nx])],
                            capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         return dict(status="timeout", detail=f"over {timeout} s"), time.time() - t0
@@ -109,14 +119,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nx", type=int, default=32)
     ap.add_argument("--timeout", type=float, default=900)
-    ap.add_argument("--schemes", nargs="+", default=SCHEMES)
+    ap.add_argument("--schemes", nargs="+", default=[c[0] for c in SCHEMES],
+                    help="column labels to run: " + ", ".join(c[0] for c in SCHEMES))
     ap.add_argument("--out", default="docs/figures/stability_map")
     args = ap.parse_args()
     rows = []
     for case, label, make, tf in RUNS:
-        for scheme in args.schemes:
-            res, wall = run_one(case, scheme, make, tf, args.nx, args.timeout)
-            row = dict(run=label, scheme=scheme, wall_s=round(wall, 1), **res)
+        for col, scheme, extra in [c for c in SCHEMES if c[0] in args.schemes]:
+            res, wall = run_one(case, scheme, extra, make, tf, args.nx, args.timeout)
+            row = dict(run=label, scheme=col, wall_s=round(wall, 1), **res)
             rows.append(row)
             print(json.dumps(row), flush=True)
     out = Path(args.out)

@@ -47,3 +47,35 @@ def test_edac_front_follows_experiment(form):
     assert e["front"] > 1.8  # it moved
     assert e["front_error"] < 0.10
     assert np.isfinite(scene.fluid.p).all() and scene.fluid.y.min() > 0
+
+
+def _sparse_fraction(scene, sim, full=None):
+    pts = np.column_stack([scene.fluid.x, scene.fluid.y])
+    counts = edacsph.find_neighbors(pts, sim.scheme.kernel.radius(sim.params["h"])).counts
+    full = np.median(counts) if full is None else full
+    return float(np.mean(counts < 0.5 * full)), full
+
+
+@pytest.mark.parametrize("scheme", ["tvf", "edac-tv"])
+def test_confined_flow_schemes_refuse_free_surface_unless_asked(scheme):
+    """By default TVF and EDAC-TV refuse the dam break. Forced onto it (allow_free_surface), their
+    failure is a measured result, not a crash. Measured at nx = 10: TVF blows up (particles leave
+    through the walls) at step 80, t = 0.038; EDAC-TV's background pressure tears the column apart:
+    44 % of particles have under half the lattice's neighbours at t = 0.1 (EDAC: 1.5 %) and the
+    front is at 2.36 W (EDAC: 1.08 W)."""
+    with pytest.raises(ValueError, match="has a free surface"):
+        edacsph.Simulation(DB.make(nx=6), scheme, tf=0.01)
+    scene = DB.make(nx=10)
+    sim = edacsph.Simulation(scene, scheme, tf=0.1, allow_free_surface=True, hdx=1.3)
+    _, full = _sparse_fraction(scene, sim)
+    if scheme == "tvf":
+        with pytest.raises(edacsph.BlowUpError, match="blow-up at step"):
+            sim.run()
+        return
+    sim.run()
+    sparse, _ = _sparse_fraction(scene, sim, full)
+    assert sparse > 0.3 and DB.front(scene) > 2.0
+    ref = DB.make(nx=10)
+    ref_sim = edacsph.Simulation(ref, "edac", tf=0.1, **cases.scheme_options("dam_break", "edac"))
+    ref_sim.run()
+    assert _sparse_fraction(ref, ref_sim, full)[0] < 0.05 and DB.front(ref) < 1.2

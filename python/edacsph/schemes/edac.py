@@ -94,9 +94,10 @@ class EDACTV(EDAC):
 
     def __init__(self, pb_factor: float = 1.0, alpha: float = 0.5, kernel: str = "quintic",
                  hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0,
-                 eta: float = 0.01) -> None:
+                 eta: float = 0.01, allow_free_surface: bool = False) -> None:
         super().__init__(form="journal", alpha=alpha, kernel=kernel, hdx=hdx, c0=c0,
                          c0_factor=c0_factor, eta=eta)
+        self.allow_free_surface = bool(allow_free_surface)
         if not (math.isfinite(pb_factor) and pb_factor >= 0):
             raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")
         self.pb_factor = float(pb_factor)
@@ -113,6 +114,9 @@ class EDACTV(EDAC):
         p["pb"] = self.pb_factor * p["rho0"] * p["c0"] ** 2
         p["pb_factor"] = self.pb_factor
         return p
+
+    def check_scene(self, scene: Any) -> None:
+        self.refuse_free_surface(scene, self.allow_free_surface)
 
     def init_state(self, scene: Any) -> None:
         f = scene.fluid

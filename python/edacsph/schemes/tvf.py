@@ -56,8 +56,10 @@ class TVF(Scheme):
 
     def __init__(self, pb_factor: float = 1.0, kernel: str = "quintic", hdx: float = 1.0,
                  c0: float | None = None, c0_factor: float = 10.0,
-                 recompute_wall_sigma: bool = False) -> None:
-        super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor)
+                 recompute_wall_sigma: bool = False, allow_free_surface: bool = False,
+                 eta: float = 0.01) -> None:
+        super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
+        self.allow_free_surface = bool(allow_free_surface)
         self.recompute_wall_sigma = bool(recompute_wall_sigma)
         if not (math.isfinite(pb_factor) and pb_factor >= 0):
             raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")
@@ -78,13 +80,7 @@ class TVF(Scheme):
         return props
 
     def check_scene(self, scene: Any) -> None:
-        if scene.params.get("free_surface", False):
-            raise ValueError(
-                f"scheme 'tvf' cannot run case {scene.case!r}: it has a free surface "
-                "(params free_surface=True), where summation density and the background pressure "
-                "act on a truncated kernel support and push particles apart; use a scheme for "
-                "free-surface flows (e.g. 'edac')"
-            )
+        self.refuse_free_surface(scene, self.allow_free_surface)
 
     def configure(self, scene: Any) -> dict[str, Any]:
         p = super().configure(scene)
