@@ -1,0 +1,60 @@
+"""Long runs (pytest -m slow): walls never leak, pressure stays bounded.
+
+Measured results are in the issue notes; the bounds here are what a correct run must meet."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import edacsph
+from edacsph import ParticleArray, Scene, cases, lattice, wall_layers
+
+pytestmark = pytest.mark.slow
+
+
+def closed_tank(nx=20, H=0.5, W=1.0, g=1.0, nu=0.05, layers=3):
+    dx = W / nx
+    f = lattice([0, 0], [W, H], dx)
+    w = wall_layers([0, 0], [W, 1.5 * H], dx, layers, sides="lrb")
+    fluid = ParticleArray("fluid", x=f[:, 0], y=f[:, 1], m=dx * dx, rho=1.0, p=0.0)
+    wall = ParticleArray("wall", x=w[:, 0], y=w[:, 1], m=dx * dx, rho=1.0)
+    return Scene("custom", 2, [-layers * dx, -layers * dx], [W + layers * dx, 2 * H],
+                 [False, False], dx, fluid, wall,
+                 dict(rho0=1.0, nu=nu, U=np.sqrt(2 * g * H), g=[0.0, -g], H=H))
+
+
+def outside(scene, x0=0.0, x1=None, y0=0.0):
+    f = scene.fluid
+    x1 = scene.params.get("tank", 1.0) if x1 is None else x1
+    return int(np.sum((f.x < x0) | (f.x > x1) | (f.y < y0)))
+
+
+@pytest.mark.parametrize("scheme", ["edac", "wcsph"])
+def test_hydrostatic_tank_1e5_steps(scheme):
+    """1e5 steps of water at rest: no particle crosses a wall, p stays within 2 % of rho g H of
+    hydrostatic below the surface layer, velocities stay small."""
+    scene = closed_tank()
+    sim = edacsph.Simulation(scene, scheme, tf=1e9, max_steps=100_000)
+    worst = 0.0
+    for k in range(1, 11):
+        sim.max_steps = 10_000 * k
+        sim.run()
+        assert outside(scene) == 0, f"leak after {sim.step_count} steps"
+        inner = scene.fluid.y < 0.5 - 2 * scene.dx
+        worst = max(worst, float(np.abs(scene.fluid.p - (0.5 - scene.fluid.y))[inner].max()))
+    assert worst < 0.02 * 0.5
+    assert np.hypot(scene.fluid.u, scene.fluid.v).max() < 0.01
+
+
+@pytest.mark.parametrize("scheme", ["edac", "wcsph"])
+def test_dam_break_never_leaks(scheme):
+    """Dam break to t = 2.5 (the flow hits the far wall and runs back): zero fluid particles ever
+    outside the tank walls (x in [0, 4], y >= 0)."""
+    db = cases.get("dam_break")
+    scene = db.make(nx=20)
+    sim = edacsph.Simulation(scene, scheme, tf=0.0, **cases.scheme_options("dam_break", scheme))
+    for t in np.arange(0.1, 2.501, 0.1):
+        sim.tf = float(t)
+        sim.run()
+        assert outside(scene, 0.0, 4.0) == 0, f"leak at t = {sim.t}"
