@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+import xml.etree.ElementTree as ET
 
 import h5py
 import pytest
@@ -47,7 +48,13 @@ def test_sigkill_leaves_only_complete_snapshots(tmp_path, delay):
             assert f["fluid/x"].shape == f["fluid/u"].shape
         read_snapshot(p)
     others = [p for p in tmp_path.iterdir() if p not in snaps]
-    assert all(p.name.startswith(".") for p in others)  # only hidden temporaries may remain
+    # Besides the snapshots: the XDMF index (also written atomically, so it parses) and hidden
+    # temporaries; nothing that looks like a snapshot.
+    for p in others:
+        if p.suffix == ".xmf":
+            ET.parse(p)
+        else:
+            assert p.name.startswith("."), p
 
 
 @pytest.mark.parametrize("sig,name", [(signal.SIGINT, "SIGINT"), (signal.SIGTERM, "SIGTERM")])
