@@ -12,10 +12,9 @@ import argparse
 import json
 import time
 
+import edacsph
 import numpy as np
 from scipy.spatial import cKDTree
-
-import edacsph
 
 
 def median_time(fn, repeat):
@@ -30,7 +29,9 @@ def median_time(fn, repeat):
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--sizes", type=float, nargs="+", default=[1e4, 1e5, 1e6])
     ap.add_argument("--repeat", type=int, default=5)

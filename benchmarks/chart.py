@@ -24,13 +24,27 @@ from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: 
 
 ROOT = Path(__file__).resolve().parent.parent
 COLOURS = {"edac-tv": "tab:blue", "edac": "tab:orange", "wcsph": "tab:green", "tvf": "tab:red"}
-TITLES = {"taylor_green": "Taylor-Green vortex, Re = 100", "poiseuille": "Poiseuille flow",
-          "couette": "Couette flow", "cavity": "Lid-driven cavity, Re = 100"}
-LABELS = {"l1_speed": "L1 error of |u|", "decay": "decay error of max|u|",
-          "p_l1": "L1 error of p", "linf": "max error of u", "l2": "RMS error of u",
-          "rms": "RMS error vs Ghia", "max": "max error vs Ghia"}
-METRICS = {"taylor_green": ["l1_speed", "decay", "p_l1"], "poiseuille": ["linf"],
-           "couette": ["linf"], "cavity": ["rms", "max"]}
+TITLES = {
+    "taylor_green": "Taylor-Green vortex, Re = 100",
+    "poiseuille": "Poiseuille flow",
+    "couette": "Couette flow",
+    "cavity": "Lid-driven cavity, Re = 100",
+}
+LABELS = {
+    "l1_speed": "L1 error of |u|",
+    "decay": "decay error of max|u|",
+    "p_l1": "L1 error of p",
+    "linf": "max error of u",
+    "l2": "RMS error of u",
+    "rms": "RMS error vs Ghia",
+    "max": "max error vs Ghia",
+}
+METRICS = {
+    "taylor_green": ["l1_speed", "decay", "p_l1"],
+    "poiseuille": ["linf"],
+    "couette": ["linf"],
+    "cavity": ["rms", "max"],
+}
 
 
 def _ok(v) -> bool:
@@ -38,9 +52,13 @@ def _ok(v) -> bool:
 
 
 def chart_case(case: str, rows: list[dict], meta: dict, out: Path, time_key: str) -> Path | None:
-    metrics = [m for m in METRICS.get(case, [rows[0]["metric"]])
-               if any(m in r.get(code, {}).get("errors", {}) for r in rows
-                      for code in ("edacsph", "pysph"))]
+    metrics = [
+        m
+        for m in METRICS.get(case, [rows[0]["metric"]])
+        if any(
+            m in r.get(code, {}).get("errors", {}) for r in rows for code in ("edacsph", "pysph")
+        )
+    ]
     if not metrics:
         return None
     fig, axes = plt.subplots(1, len(metrics), figsize=(4.6 * len(metrics), 4.0), squeeze=False)
@@ -50,23 +68,46 @@ def chart_case(case: str, rows: list[dict], meta: dict, out: Path, time_key: str
             colour = COLOURS.get(s, None)
             for code, style in (("edacsph", "-"), ("pysph", "--")):
                 pts = sorted(
-                    ((r["nx"], r[code].get(time_key), r[code].get("errors", {}).get(m))
-                     for r in rows if r["scheme"] == s and r.get(code, {}).get("ok")),
-                    key=lambda p: p[0])
+                    (
+                        (r["nx"], r[code].get(time_key), r[code].get("errors", {}).get(m))
+                        for r in rows
+                        if r["scheme"] == s and r.get(code, {}).get("ok")
+                    ),
+                    key=lambda p: p[0],
+                )
                 pts = [p for p in pts if _ok(p[1]) and _ok(p[2])]
                 if not pts:
                     continue
                 if code == "edacsph":
                     label = f"edacsph {s}"
                 else:
-                    peer = next((r["pysph"].get("peer") for r in rows
-                                 if r["scheme"] == s and r.get("pysph")), s)
+                    peer = next(
+                        (
+                            r["pysph"].get("peer")
+                            for r in rows
+                            if r["scheme"] == s and r.get("pysph")
+                        ),
+                        s,
+                    )
                     label = f"PySPH {peer}"
-                ax.plot([p[1] for p in pts], [p[2] for p in pts], style, marker="o",
-                        color=colour, label=label, ms=4)
+                ax.plot(
+                    [p[1] for p in pts],
+                    [p[2] for p in pts],
+                    style,
+                    marker="o",
+                    color=colour,
+                    label=label,
+                    ms=4,
+                )
                 for nx, t, e in pts:
-                    ax.annotate(str(nx), (t, e), textcoords="offset points", xytext=(3, 3),
-                                fontsize=7, color=colour)
+                    ax.annotate(
+                        str(nx),
+                        (t, e),
+                        textcoords="offset points",
+                        xytext=(3, 3),
+                        fontsize=7,
+                        color=colour,
+                    )
         ax.set_xscale("log")
         ax.set_yscale("log")
         for axis in (ax.xaxis, ax.yaxis):  # labels at 1, 2, 5 x 10^k: short ranges stay legible
@@ -77,8 +118,10 @@ def chart_case(case: str, rows: list[dict], meta: dict, out: Path, time_key: str
         ax.set_ylabel(LABELS.get(m, m))
         ax.grid(True, which="both", alpha=0.3)
     axes[0][0].legend(fontsize=7)
-    sub = (f"threads = {meta.get('threads')}, median of {meta.get('repeat')} runs; "
-           f"{meta.get('date', '')}")
+    sub = (
+        f"threads = {meta.get('threads')}, median of {meta.get('repeat')} runs; "
+        f"{meta.get('date', '')}"
+    )
     fig.suptitle(f"{TITLES.get(case, case)}: error vs run time (labels: nx)\n{sub}", fontsize=9)
     fig.tight_layout()
     path = out / f"speed_accuracy_{case}.png"
@@ -91,8 +134,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("json", help="the suite's output")
     ap.add_argument("--out-dir", default=str(ROOT / "docs" / "figures"))
-    ap.add_argument("--time", choices=["wall", "cpu"], default="wall",
-                    help="x axis: wall time (default) or CPU time of the run")
+    ap.add_argument(
+        "--time",
+        choices=["wall", "cpu"],
+        default="wall",
+        help="x axis: wall time (default) or CPU time of the run",
+    )
     args = ap.parse_args(argv)
     src = Path(args.json)
     doc = json.loads(src.read_text())
@@ -102,8 +149,9 @@ def main(argv: list[str] | None = None) -> int:
     # a run's median times live in the code's side of the row
     time_key = "run_wall" if args.time == "wall" else "run_cpu"
     for case in dict.fromkeys(r["case"] for r in rows):
-        path = chart_case(case, [r for r in rows if r["case"] == case], doc.get("meta", {}), out,
-                          time_key)
+        path = chart_case(
+            case, [r for r in rows if r["case"] == case], doc.get("meta", {}), out, time_key
+        )
         if path:
             print(f"wrote {path}")
     dest = out / "speed_accuracy.json"

@@ -54,17 +54,20 @@ def parse() -> tuple[argparse.Namespace, list[str]]:
     ap.add_argument("--gx", type=float, default=0.0)
     ap.add_argument("--pb", type=float, default=0.0, help="EDAC background pressure (channels)")
     ap.add_argument("--alpha", type=float, default=None, help="WCSPH artificial viscosity")
-    ap.add_argument("--lx", type=float, default=None,
-                    help="channel strip length (default: the example's 0.4)")
+    ap.add_argument(
+        "--lx", type=float, default=None, help="channel strip length (default: the example's 0.4)"
+    )
     return ap.parse_known_args()
 
 
 def app_class(mod):
     from pysph.solver.application import Application
 
-    found = [c for _, c in inspect.getmembers(mod, inspect.isclass)
-             if issubclass(c, Application) and c is not Application
-             and c.__module__ == mod.__name__]
+    found = [
+        c
+        for _, c in inspect.getmembers(mod, inspect.isclass)
+        if issubclass(c, Application) and c is not Application and c.__module__ == mod.__name__
+    ]
     if len(found) != 1:
         raise SystemExit(f"pysph_run: cannot find the application class in {mod.__name__}")
     return found[0]
@@ -91,21 +94,43 @@ def channel_app(mod, base, args):
     if args.scheme == "tvf":
         return Strip
     if args.c0 is None or args.nu is None:
-        raise SystemExit("pysph_run: --c0 and --nu are required for a channel with "
-                         f"--scheme {args.scheme}")
+        raise SystemExit(
+            f"pysph_run: --c0 and --nu are required for a channel with --scheme {args.scheme}"
+        )
 
     class Channel(Strip):
         def create_scheme(self):
             h = mod.hdx * dx
             if args.scheme == "edac":
                 from pysph.sph.wc.edac import EDACScheme
-                s = EDACScheme(["fluid"], ["channel"], dim=2, c0=args.c0, nu=args.nu,
-                               rho0=args.rho0, pb=args.pb, gx=args.gx, h=h)
+
+                s = EDACScheme(
+                    ["fluid"],
+                    ["channel"],
+                    dim=2,
+                    c0=args.c0,
+                    nu=args.nu,
+                    rho0=args.rho0,
+                    pb=args.pb,
+                    gx=args.gx,
+                    h=h,
+                )
             elif args.scheme == "wcsph":
                 from pysph.sph.scheme import WCSPHScheme
-                s = WCSPHScheme(["fluid"], ["channel"], dim=2, rho0=args.rho0, c0=args.c0,
-                                h0=h, hdx=mod.hdx, nu=args.nu, gx=args.gx,
-                                alpha=0.1 if args.alpha is None else args.alpha, beta=0.0)
+
+                s = WCSPHScheme(
+                    ["fluid"],
+                    ["channel"],
+                    dim=2,
+                    rho0=args.rho0,
+                    c0=args.c0,
+                    h0=h,
+                    hdx=mod.hdx,
+                    nu=args.nu,
+                    gx=args.gx,
+                    alpha=0.1 if args.alpha is None else args.alpha,
+                    beta=0.0,
+                )
             else:
                 raise SystemExit(f"pysph_run: no channel set-up for scheme {args.scheme!r}")
             setup = s.setup_properties
@@ -115,6 +140,7 @@ def channel_app(mod, base, args):
                 for pa in particles:  # the example sets V (TVF's number density) on both arrays
                     if "V" not in pa.properties:
                         pa.add_property("V")
+
             s.setup_properties = setup_properties
             return s
 
@@ -130,8 +156,17 @@ def main() -> None:
     cls = app_class(mod)
     if args.example in CHANNELS:
         cls = channel_app(mod, cls, args)
-    argv = ["--tf", repr(args.tf), "--timestep", repr(args.dt), "-d", args.directory,
-            "--pfreq", str(args.pfreq), "-q"]
+    argv = [
+        "--tf",
+        repr(args.tf),
+        "--timestep",
+        repr(args.dt),
+        "-d",
+        args.directory,
+        "--pfreq",
+        str(args.pfreq),
+        "-q",
+    ]
     if args.example not in CHANNELS:
         argv += ["--scheme", args.scheme, "--nx", str(args.nx)]
     if args.threads > 1:
@@ -150,12 +185,21 @@ def main() -> None:
     run_wall, run_cpu = time.perf_counter() - w0, time.process_time() - c0
     fluid = [pa for pa in app.particles if pa.name == "fluid"][0]
     walls = [pa for pa in app.particles if pa.name != "fluid"]
-    out = dict(run_wall=run_wall, run_cpu=run_cpu, setup_wall=setup_wall, steps=int(solver.count),
-               t=float(solver.t), dt=float(args.dt),
-               n_fluid=int(fluid.get_number_of_particles(real=True)),
-               n_wall=sum(pa.get_number_of_particles(real=True) for pa in walls),
-               rss_setup_kb=rss_setup, argv=argv, omp_threads=os.environ.get("OMP_NUM_THREADS"),
-               example=args.example, scheme=args.scheme)
+    out = dict(
+        run_wall=run_wall,
+        run_cpu=run_cpu,
+        setup_wall=setup_wall,
+        steps=int(solver.count),
+        t=float(solver.t),
+        dt=float(args.dt),
+        n_fluid=int(fluid.get_number_of_particles(real=True)),
+        n_wall=sum(pa.get_number_of_particles(real=True) for pa in walls),
+        rss_setup_kb=rss_setup,
+        argv=argv,
+        omp_threads=os.environ.get("OMP_NUM_THREADS"),
+        example=args.example,
+        scheme=args.scheme,
+    )
     print("PYSPH_RUN_JSON " + json.dumps(out), flush=True)
 
 

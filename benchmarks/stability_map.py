@@ -44,7 +44,7 @@ RUNS = [
     ("dam_break", "dam break, t=1", dict(), 1.0),
 ]
 
-WORKER = r'''
+WORKER = r"""
 import json, sys, numpy as np
 import edacsph
 from edacsph import cases, find_pairs, find_neighbors
@@ -100,27 +100,39 @@ if case == "taylor_green" and ok:
     out["energy_drift"] = abs(ke() / (ke0 * np.exp(2 * b * sim.t)) - 1)
 out["t_end"] = sim.t; out["steps"] = sim.step_count
 print(json.dumps(out))
-'''
+"""
 
 
 def run_one(case, scheme, extra, make, tf, nx, timeout):
     t0 = time.time()
     try:
-        p = subprocess.run([sys.executable, "-c", WORKER, json.dumps([case, scheme, extra, make, tf, nx])],
-                           capture_output=True, text=True, timeout=timeout)
+        p = subprocess.run(
+            [sys.executable, "-c", WORKER, json.dumps([case, scheme, extra, make, tf, nx])],
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
     except subprocess.TimeoutExpired:
         return dict(status="timeout", detail=f"over {timeout} s"), time.time() - t0
     if p.returncode != 0:
-        return dict(status="crash", detail=p.stderr.strip().splitlines()[-1][:160]), time.time() - t0
+        return dict(
+            status="crash", detail=p.stderr.strip().splitlines()[-1][:160]
+        ), time.time() - t0
     return json.loads(p.stdout.strip().splitlines()[-1]), time.time() - t0
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--nx", type=int, default=32)
     ap.add_argument("--timeout", type=float, default=900)
-    ap.add_argument("--schemes", nargs="+", default=[c[0] for c in SCHEMES],
-                    help="column labels to run: " + ", ".join(c[0] for c in SCHEMES))
+    ap.add_argument(
+        "--schemes",
+        nargs="+",
+        default=[c[0] for c in SCHEMES],
+        help="column labels to run: " + ", ".join(c[0] for c in SCHEMES),
+    )
     ap.add_argument("--out", default="docs/figures/stability_map")
     args = ap.parse_args()
     rows = []
@@ -132,22 +144,42 @@ def main() -> None:
             print(json.dumps(row), flush=True)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    keys = ["run", "scheme", "status", "p_noise", "min_dist", "void_frac", "void_frac0",
-            "energy_drift", "ke_ratio", "t_end", "steps", "wall_s", "detail"]
+    keys = [
+        "run",
+        "scheme",
+        "status",
+        "p_noise",
+        "min_dist",
+        "void_frac",
+        "void_frac0",
+        "energy_drift",
+        "ke_ratio",
+        "t_end",
+        "steps",
+        "wall_s",
+        "detail",
+    ]
     with open(out.with_suffix(".csv"), "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
+
     def fmt(v):
         return f"{v:.3g}" if isinstance(v, float) else ("" if v is None else str(v))
-    lines = [f"Stability map (nx = {args.nx}; command: python benchmarks/stability_map.py --nx {args.nx})", "",
-             "| run | scheme | status | p noise | min dist/dx | void frac (initial) | energy drift | KE max/initial | t end | detail |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+
+    lines = [
+        f"Stability map (nx = {args.nx}; command: python benchmarks/stability_map.py --nx {args.nx})",
+        "",
+        "| run | scheme | status | p noise | min dist/dx | void frac (initial) | energy drift | KE max/initial | t end | detail |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['run']} | {r['scheme']} | {r['status']} | {fmt(r.get('p_noise'))} | "
-                     f"{fmt(r.get('min_dist'))} | {fmt(r.get('void_frac'))} ({fmt(r.get('void_frac0'))}) | "
-                     f"{fmt(r.get('energy_drift'))} | {fmt(r.get('ke_ratio'))} | {fmt(r.get('t_end'))} | "
-                     f"{r.get('detail', '').replace('|', '/')} |")
+        lines.append(
+            f"| {r['run']} | {r['scheme']} | {r['status']} | {fmt(r.get('p_noise'))} | "
+            f"{fmt(r.get('min_dist'))} | {fmt(r.get('void_frac'))} ({fmt(r.get('void_frac0'))}) | "
+            f"{fmt(r.get('energy_drift'))} | {fmt(r.get('ke_ratio'))} | {fmt(r.get('t_end'))} | "
+            f"{r.get('detail', '').replace('|', '/')} |"
+        )
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     _figure(rows, args.schemes, out.with_suffix(".png"))
 
@@ -157,15 +189,23 @@ def _figure(rows, schemes, path):
     from matplotlib.figure import Figure
 
     labels = list(dict.fromkeys(r["run"] for r in rows))
-    colour = {"stable": "#4caf50", "blow-up": "#e53935", "refused": "#9e9e9e", "timeout": "#ff9800",
-              "crash": "#000000"}
+    colour = {
+        "stable": "#4caf50",
+        "blow-up": "#e53935",
+        "refused": "#9e9e9e",
+        "timeout": "#ff9800",
+        "crash": "#000000",
+    }
     fig = Figure(figsize=(9, 4.5))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(111)
     for r in rows:
         x, y = schemes.index(r["scheme"]), labels.index(r["run"])
-        ax.add_patch(__import__("matplotlib.patches", fromlist=["Rectangle"]).Rectangle(
-            (x - 0.5, y - 0.5), 1, 1, color=colour.get(r["status"], "white")))
+        ax.add_patch(
+            __import__("matplotlib.patches", fromlist=["Rectangle"]).Rectangle(
+                (x - 0.5, y - 0.5), 1, 1, color=colour.get(r["status"], "white")
+            )
+        )
         txt = r["status"]
         if "p_noise" in r:
             txt += f"\np noise {r['p_noise']:.2g}\nmin d {r.get('min_dist', float('nan')):.2f} dx"

@@ -54,8 +54,12 @@ METRICS = {
     "cavity": ["rms", "max"],
 }
 #: default resolutions and final times when --nx / --tf do not name the case
-DEFAULT_NX = {"taylor_green": [25, 50], "poiseuille": [10, 20], "couette": [10, 20],
-              "cavity": [25, 50]}
+DEFAULT_NX = {
+    "taylor_green": [25, 50],
+    "poiseuille": [10, 20],
+    "couette": [10, 20],
+    "cavity": [25, 50],
+}
 #: final time: Taylor-Green t = 2 (shorter with --tf), channels to steady state, cavity t = 10
 DEFAULT_TF = {"taylor_green": 2.0, "poiseuille": 100.0, "couette": 100.0, "cavity": 10.0}
 #: Reynolds numbers (the cases' defaults; Taylor-Green and cavity at Re = 100)
@@ -64,10 +68,12 @@ RE = {"taylor_green": 100.0, "cavity": 100.0}
 #: the PySPH run that matches (case, edacsph scheme): example module, PySPH scheme, extra flags
 #: (edac-tv is PySPH's EDAC with a background pressure p_b = rho0 c0^2, plain edac is p_b = 0)
 PEERS: dict[tuple[str, str], dict[str, Any]] = {
-    ("taylor_green", "edac-tv"): dict(example="taylor_green", scheme="edac",
-                                      label="edac (p_b = p0)"),
-    ("taylor_green", "edac"): dict(example="taylor_green", scheme="edac",
-                                   extra=["--pb-factor", "0"], label="edac (p_b = 0)"),
+    ("taylor_green", "edac-tv"): dict(
+        example="taylor_green", scheme="edac", label="edac (p_b = p0)"
+    ),
+    ("taylor_green", "edac"): dict(
+        example="taylor_green", scheme="edac", extra=["--pb-factor", "0"], label="edac (p_b = 0)"
+    ),
     ("taylor_green", "wcsph"): dict(example="taylor_green", scheme="wcsph", label="wcsph"),
     ("taylor_green", "tvf"): dict(example="taylor_green", scheme="tvf", label="tvf"),
     ("cavity", "edac-tv"): dict(example="cavity", scheme="edac", label="edac (p_b = p0)"),
@@ -91,11 +97,13 @@ COMMON = dict(kernel="quintic", hdx=1.0, c0_factor=10.0)
 
 
 # -- small helpers -------------------------------------------------------------------------------
-def _per_case(tokens: list[str] | None, cast, defaults: dict[str, Any], cases: list[str],
-              flag: str) -> dict[str, list]:
+def _per_case(
+    tokens: list[str] | None, cast, defaults: dict[str, Any], cases: list[str], flag: str
+) -> dict[str, list]:
     """Bare values apply to every case, CASE=V1,V2 to one; cases not named get ``defaults``."""
-    out = {c: (list(defaults[c]) if isinstance(defaults[c], list) else [defaults[c]])
-           for c in cases}
+    out = {
+        c: (list(defaults[c]) if isinstance(defaults[c], list) else [defaults[c]]) for c in cases
+    }
     if not tokens:
         return out
     bare = [t for t in tokens if "=" not in t]
@@ -158,15 +166,22 @@ def run_child(cmd: list[str], env: dict[str, str] | None, timeout: float) -> dic
         elapsed = time.perf_counter() - t0
         out.seek(0)
         err.seek(0)
-        return dict(rc=p.returncode, stdout=out.read(), stderr=err.read(), elapsed=elapsed,
-                    maxrss_kb=int(ru.ru_maxrss), utime=ru.ru_utime, stime=ru.ru_stime,
-                    timed_out=timed_out)
+        return dict(
+            rc=p.returncode,
+            stdout=out.read(),
+            stderr=err.read(),
+            elapsed=elapsed,
+            maxrss_kb=int(ru.ru_maxrss),
+            utime=ru.ru_utime,
+            stime=ru.ru_stime,
+            timed_out=timed_out,
+        )
 
 
 def _json_line(text: str, prefix: str) -> dict[str, Any] | None:
     for line in reversed(text.splitlines()):
         if line.startswith(prefix):
-            return json.loads(line[len(prefix):])
+            return json.loads(line[len(prefix) :])
     return None
 
 
@@ -194,11 +209,23 @@ def edacsph_setup(case_name: str, scheme_name: str, nx: int, native: bool) -> di
     scheme.check_scene(scene)
     params = scheme.configure(scene)
     dt = float(scheme.stable_dt(scene))
-    return dict(case=case_name, scheme=scheme_name, nx=nx, options=options, make=make_args,
-                dt=dt, c0=float(params["c0"]), nu=float(params["nu"]),
-                rho0=float(params["rho0"]), g=list(params["g"]), pb=float(params.get("pb", 0.0)),
-                h=float(params["h"]), lx=float(scene.hi[0] - scene.lo[0]),
-                n_fluid=len(scene.fluid), n_wall=0 if scene.wall is None else len(scene.wall))
+    return dict(
+        case=case_name,
+        scheme=scheme_name,
+        nx=nx,
+        options=options,
+        make=make_args,
+        dt=dt,
+        c0=float(params["c0"]),
+        nu=float(params["nu"]),
+        rho0=float(params["rho0"]),
+        g=list(params["g"]),
+        pb=float(params.get("pb", 0.0)),
+        h=float(params["h"]),
+        lx=float(scene.hi[0] - scene.lo[0]),
+        n_fluid=len(scene.fluid),
+        n_wall=0 if scene.wall is None else len(scene.wall),
+    )
 
 
 def make_kwargs(case: Any, nx: int, scheme: Any) -> dict[str, Any]:
@@ -226,9 +253,13 @@ def worker(spec: dict[str, Any]) -> None:
     sim = Simulation(scene, scheme, tf=spec["tf"], dt=spec["dt"], threads=spec["threads"])
     core_nbytes = sum(pa[p].nbytes for pa in scene.arrays().values() for p in pa.properties)
     rss_setup = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    out: dict[str, Any] = dict(n_fluid=len(scene.fluid),
-                               n_wall=0 if scene.wall is None else len(scene.wall),
-                               dt=sim.dt, core_nbytes=int(core_nbytes), rss_setup_kb=rss_setup)
+    out: dict[str, Any] = dict(
+        n_fluid=len(scene.fluid),
+        n_wall=0 if scene.wall is None else len(scene.wall),
+        dt=sim.dt,
+        core_nbytes=int(core_nbytes),
+        rss_setup_kb=rss_setup,
+    )
     c0 = time.process_time()
     try:
         info = sim.run()
@@ -236,22 +267,38 @@ def worker(spec: dict[str, Any]) -> None:
     except BlowUpError as exc:
         info = sim.info
         out.update(status="blowup", message=str(exc))
-    out.update(run_cpu=time.process_time() - c0, run_wall=info.wall_time, steps=info.steps,
-               t=sim.t, particle_steps=info.particle_steps)
+    out.update(
+        run_cpu=time.process_time() - c0,
+        run_wall=info.wall_time,
+        steps=info.steps,
+        t=sim.t,
+        particle_steps=info.particle_steps,
+    )
     if out["status"] == "ok":
-        out["errors"] = {k: float(v) for k, v in case.errors(scene, sim.t).items()
-                         if isinstance(v, (int, float)) or hasattr(v, "item")}
+        out["errors"] = {
+            k: float(v)
+            for k, v in case.errors(scene, sim.t).items()
+            if isinstance(v, (int, float)) or hasattr(v, "item")
+        }
     print("EDACSPH_RUN_JSON " + json.dumps(_jsonable(out)), flush=True)
 
 
 def run_edacsph(spec: dict[str, Any], tf: float, threads: int, timeout: float) -> dict[str, Any]:
     job = dict(spec, tf=tf, threads=threads)
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    res = run_child([sys.executable, str(Path(__file__).resolve()), "--_worker", json.dumps(job)],
-                    env, timeout)
-    rec: dict[str, Any] = dict(code="edacsph", case=spec["case"], scheme=spec["scheme"],
-                               nx=spec["nx"], tf=tf, threads=threads, peak_rss_kb=res["maxrss_kb"],
-                               process_wall=res["elapsed"])
+    res = run_child(
+        [sys.executable, str(Path(__file__).resolve()), "--_worker", json.dumps(job)], env, timeout
+    )
+    rec: dict[str, Any] = dict(
+        code="edacsph",
+        case=spec["case"],
+        scheme=spec["scheme"],
+        nx=spec["nx"],
+        tf=tf,
+        threads=threads,
+        peak_rss_kb=res["maxrss_kb"],
+        process_wall=res["elapsed"],
+    )
     data = _json_line(res["stdout"], "EDACSPH_RUN_JSON ")
     if data is None:
         rec.update(status="failed", message=_tail(res["stderr"]) or f"exit {res['rc']}")
@@ -278,9 +325,16 @@ def _tail(text: str, n: int = 3) -> str:
 # -- PySPH side ----------------------------------------------------------------------------------
 def pysph_available(python: str) -> tuple[bool, str]:
     try:
-        r = subprocess.run([python, "-c", "import pysph, pysph.examples.taylor_green, sys; "
-                            "print(pysph.__version__)"], capture_output=True, text=True,
-                           timeout=120)
+        r = subprocess.run(
+            [
+                python,
+                "-c",
+                "import pysph, pysph.examples.taylor_green, sys; print(pysph.__version__)",
+            ],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
     except (OSError, subprocess.TimeoutExpired) as exc:
         return False, f"cannot run {python}: {exc}"
     if r.returncode != 0:
@@ -288,14 +342,46 @@ def pysph_available(python: str) -> tuple[bool, str]:
     return True, r.stdout.strip()
 
 
-def pysph_command(python: str, spec: dict[str, Any], peer: dict[str, Any], tf: float,
-                  threads: int, outdir: str, max_steps: int | None = None) -> list[str]:
-    cmd = [python, str(PYSPH_DRIVER), "--example", peer["example"], "--scheme", peer["scheme"],
-           "--nx", str(spec["nx"]), "--tf", repr(float(tf)), "--dt", repr(spec["dt"]),
-           "-d", outdir, "--threads", str(threads)]
+def pysph_command(
+    python: str,
+    spec: dict[str, Any],
+    peer: dict[str, Any],
+    tf: float,
+    threads: int,
+    outdir: str,
+    max_steps: int | None = None,
+) -> list[str]:
+    cmd = [
+        python,
+        str(PYSPH_DRIVER),
+        "--example",
+        peer["example"],
+        "--scheme",
+        peer["scheme"],
+        "--nx",
+        str(spec["nx"]),
+        "--tf",
+        repr(float(tf)),
+        "--dt",
+        repr(spec["dt"]),
+        "-d",
+        outdir,
+        "--threads",
+        str(threads),
+    ]
     if peer["example"] in ("poiseuille", "couette"):
-        cmd += ["--lx", repr(spec["lx"]), "--c0", repr(spec["c0"]), "--nu", repr(spec["nu"]),
-                "--rho0", repr(spec["rho0"]), "--gx", repr(spec["g"][0])]
+        cmd += [
+            "--lx",
+            repr(spec["lx"]),
+            "--c0",
+            repr(spec["c0"]),
+            "--nu",
+            repr(spec["nu"]),
+            "--rho0",
+            repr(spec["rho0"]),
+            "--gx",
+            repr(spec["g"][0]),
+        ]
         if peer.get("pb") == "scheme":
             cmd += ["--pb", repr(spec["rho0"] * spec["c0"] ** 2)]
         if "alpha" in peer:
@@ -315,8 +401,10 @@ def read_pysph_snapshot(outdir: str) -> tuple[dict[str, dict[str, Any]], dict[st
         raise FileNotFoundError(f"no PySPH snapshot in {outdir}")
     last = max(files, key=lambda f: int(Path(f).stem.rsplit("_", 1)[-1]))
     with h5py.File(last, "r") as f:
-        arrays = {name: {k: np.array(v) for k, v in f["particles"][name]["arrays"].items()}
-                  for name in f["particles"]}
+        arrays = {
+            name: {k: np.array(v) for k, v in f["particles"][name]["arrays"].items()}
+            for name in f["particles"]
+        }
         solver = {k: float(v) for k, v in f["solver_data"].attrs.items()}
     return arrays, solver
 
@@ -343,21 +431,40 @@ def pysph_errors(spec: dict[str, Any], arrays: dict[str, Any], t: float) -> dict
     solids = [n for n in arrays if n != "fluid"]  # PySPH's wall arrays: "channel", "solid"
     wall = None
     if solids:
-        props = [k for k in ("x", "y", "u", "v", "m", "rho", "p")
-                 if all(k in arrays[n] for n in solids)]
+        props = [
+            k for k in ("x", "y", "u", "v", "m", "rho", "p") if all(k in arrays[n] for n in solids)
+        ]
         wall = to_pa("wall", {k: np.concatenate([arrays[n][k] for n in solids]) for k in props})
-    scene = Scene(ref.case, ref.dim, ref.lo, ref.hi, ref.periodic, ref.dx, fluid, wall,
-                  dict(ref.params))
-    return {k: float(v) for k, v in case.errors(scene, t).items()
-            if isinstance(v, (int, float)) or hasattr(v, "item")}
+    scene = Scene(
+        ref.case, ref.dim, ref.lo, ref.hi, ref.periodic, ref.dx, fluid, wall, dict(ref.params)
+    )
+    return {
+        k: float(v)
+        for k, v in case.errors(scene, t).items()
+        if isinstance(v, (int, float)) or hasattr(v, "item")
+    }
 
 
-def run_pysph(python: str, spec: dict[str, Any], peer: dict[str, Any], tf: float, threads: int,
-              timeout: float, keep: str | None) -> dict[str, Any]:
+def run_pysph(
+    python: str,
+    spec: dict[str, Any],
+    peer: dict[str, Any],
+    tf: float,
+    threads: int,
+    timeout: float,
+    keep: str | None,
+) -> dict[str, Any]:
     outdir = tempfile.mkdtemp(prefix="pysph-bench-")
-    rec: dict[str, Any] = dict(code="pysph", case=spec["case"], scheme=spec["scheme"],
-                               peer_scheme=peer["scheme"], peer_label=peer["label"],
-                               nx=spec["nx"], tf=tf, threads=threads)
+    rec: dict[str, Any] = dict(
+        code="pysph",
+        case=spec["case"],
+        scheme=spec["scheme"],
+        peer_scheme=peer["scheme"],
+        peer_label=peer["label"],
+        nx=spec["nx"],
+        tf=tf,
+        threads=threads,
+    )
     try:
         cmd = pysph_command(python, spec, peer, tf, threads, outdir)
         rec["command"] = " ".join(cmd[1:])
@@ -366,12 +473,26 @@ def run_pysph(python: str, spec: dict[str, Any], peer: dict[str, Any], tf: float
         rec.update(peak_rss_kb=res["maxrss_kb"], process_wall=res["elapsed"])
         data = _json_line(res["stdout"], "PYSPH_RUN_JSON ")
         if data is None:
-            rec.update(status="failed", message=(f"timed out after {timeout:g} s"
-                                                  if res["timed_out"] else
-                                                  _tail(res["stderr"]) or f"exit {res['rc']}"))
+            rec.update(
+                status="failed",
+                message=(
+                    f"timed out after {timeout:g} s"
+                    if res["timed_out"]
+                    else _tail(res["stderr"]) or f"exit {res['rc']}"
+                ),
+            )
             return rec
-        for k in ("run_wall", "run_cpu", "setup_wall", "steps", "t", "dt", "n_fluid",
-                  "rss_setup_kb", "n_wall"):
+        for k in (
+            "run_wall",
+            "run_cpu",
+            "setup_wall",
+            "steps",
+            "t",
+            "dt",
+            "n_fluid",
+            "rss_setup_kb",
+            "n_wall",
+        ):
             if k in data:
                 rec[k] = data[k]
         rec["particle_steps"] = int(data["steps"]) * int(data["n_fluid"])
@@ -400,8 +521,9 @@ def run_pysph(python: str, spec: dict[str, Any], peer: dict[str, Any], tf: float
         shutil.rmtree(outdir, ignore_errors=True)
 
 
-def warm_pysph(python: str, spec: dict[str, Any], peer: dict[str, Any], threads: int,
-               timeout: float) -> str:
+def warm_pysph(
+    python: str, spec: dict[str, Any], peer: dict[str, Any], threads: int, timeout: float
+) -> str:
     """One untimed short run so that PySPH generates and compiles its code before timing."""
     outdir = tempfile.mkdtemp(prefix="pysph-warm-")
     try:
@@ -431,22 +553,27 @@ def summarise(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
         row: dict[str, Any] = dict(case=case, scheme=scheme, nx=nx, metric=METRICS[case][0])
         sides = {}
         for code in ("edacsph", "pysph"):
-            rs = [r for r in runs if (r["case"], r["scheme"], r["nx"], r["code"]) ==
-                  (case, scheme, nx, code)]
+            rs = [
+                r
+                for r in runs
+                if (r["case"], r["scheme"], r["nx"], r["code"]) == (case, scheme, nx, code)
+            ]
             if not rs:
                 continue
             ok = [r for r in rs if r.get("status") == "ok"]
             side: dict[str, Any] = dict(
-                runs=len(rs), ok=len(ok),
+                runs=len(rs),
+                ok=len(ok),
                 status="ok" if ok else rs[-1].get("status", "failed"),
                 message=None if ok else rs[-1].get("message"),
-                n_fluid=rs[-1].get("n_fluid"), steps=rs[-1].get("steps"),
+                n_fluid=rs[-1].get("n_fluid"),
+                steps=rs[-1].get("steps"),
                 run_wall=_median([r.get("run_wall") for r in ok]),
                 run_cpu=_median([r.get("run_cpu") for r in ok]),
-                particle_steps_per_second=_median([r.get("particle_steps_per_second")
-                                                   for r in ok]),
-                particle_steps_per_cpu_second=_median([r.get("particle_steps_per_cpu_second")
-                                                       for r in ok]),
+                particle_steps_per_second=_median([r.get("particle_steps_per_second") for r in ok]),
+                particle_steps_per_cpu_second=_median(
+                    [r.get("particle_steps_per_cpu_second") for r in ok]
+                ),
                 peak_rss_mb=_median([r.get("peak_rss_kb", float("nan")) / 1024 for r in ok]),
                 errors=ok[-1].get("errors", {}) if ok else {},
             )
@@ -454,19 +581,36 @@ def summarise(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
                 side["peer"] = rs[-1].get("peer_label")
             sides[code] = side
         row.update(sides)
-        if "edacsph" in sides and "pysph" in sides and sides["edacsph"]["ok"] and \
-                sides["pysph"]["ok"]:
-            e = [r for r in runs if (r["case"], r["scheme"], r["nx"], r["code"]) ==
-                 (case, scheme, nx, "edacsph")]
-            p = [r for r in runs if (r["case"], r["scheme"], r["nx"], r["code"]) ==
-                 (case, scheme, nx, "pysph")]
+        if (
+            "edacsph" in sides
+            and "pysph" in sides
+            and sides["edacsph"]["ok"]
+            and sides["pysph"]["ok"]
+        ):
+            e = [
+                r
+                for r in runs
+                if (r["case"], r["scheme"], r["nx"], r["code"]) == (case, scheme, nx, "edacsph")
+            ]
+            p = [
+                r
+                for r in runs
+                if (r["case"], r["scheme"], r["nx"], r["code"]) == (case, scheme, nx, "pysph")
+            ]
             by_rep = {b.get("rep"): b for b in p}
-            pairs = [(a, by_rep[a.get("rep")]) for a in e if a.get("rep") in by_rep
-                     and a.get("status") == by_rep[a.get("rep")].get("status") == "ok"]
-            for what, key in (("throughput_ratio", "particle_steps_per_second"),
-                              ("throughput_ratio_cpu", "particle_steps_per_cpu_second")):
-                row[what] = _median([a[key] / b[key] for a, b in pairs
-                                     if a.get(key) and b.get(key)])
+            pairs = [
+                (a, by_rep[a.get("rep")])
+                for a in e
+                if a.get("rep") in by_rep
+                and a.get("status") == by_rep[a.get("rep")].get("status") == "ok"
+            ]
+            for what, key in (
+                ("throughput_ratio", "particle_steps_per_second"),
+                ("throughput_ratio_cpu", "particle_steps_per_cpu_second"),
+            ):
+                row[what] = _median(
+                    [a[key] / b[key] for a, b in pairs if a.get(key) and b.get(key)]
+                )
             row["error_ratio"] = {}
             ee, pe = sides["edacsph"]["errors"], sides["pysph"]["errors"]
             for m in METRICS[case]:
@@ -483,9 +627,11 @@ def _fmt(v: Any, spec: str = ".3g") -> str:
 
 
 def table(rows: list[dict[str, Any]]) -> str:
-    head = (f"{'case':13s} {'scheme':8s} {'nx':>4s} {'N':>6s} {'edacsph Mps/s':>13s} "
-            f"{'PySPH Mps/s':>11s} {'thr ratio':>9s} {'(cpu)':>6s} {'metric':8s} "
-            f"{'edacsph err':>11s} {'PySPH err':>10s} {'err ratio':>9s}  PySPH scheme")
+    head = (
+        f"{'case':13s} {'scheme':8s} {'nx':>4s} {'N':>6s} {'edacsph Mps/s':>13s} "
+        f"{'PySPH Mps/s':>11s} {'thr ratio':>9s} {'(cpu)':>6s} {'metric':8s} "
+        f"{'edacsph err':>11s} {'PySPH err':>10s} {'err ratio':>9s}  PySPH scheme"
+    )
     lines = [head, "-" * len(head)]
     for r in rows:
         e, p = r.get("edacsph", {}), r.get("pysph", {})
@@ -504,36 +650,71 @@ def table(rows: list[dict[str, Any]]) -> str:
             f"{_fmt(es and es / 1e6):>13s} {_fmt(ps and ps / 1e6):>11s} "
             f"{_fmt(r.get('throughput_ratio'), '.2f'):>9s} "
             f"{_fmt(r.get('throughput_ratio_cpu'), '.2f'):>6s} {m:8s} {_fmt(ee):>11s} "
-            f"{_fmt(pe):>10s} {_fmt(r.get('error_ratio', {}).get(m), '.2f'):>9s}  {peer}")
+            f"{_fmt(pe):>10s} {_fmt(r.get('error_ratio', {}).get(m), '.2f'):>9s}  {peer}"
+        )
     return "\n".join(lines)
 
 
 # -- main ----------------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--cases", nargs="+", default=list(SERVES), help="cases to run")
-    ap.add_argument("--schemes", nargs="+", default=None, metavar="S|CASE=S1,S2",
-                    help="edacsph schemes (default: every scheme that serves each case)")
-    ap.add_argument("--nx", nargs="+", default=None, metavar="N|CASE=N1,N2",
-                    help="resolutions (default: TG and cavity 25 50, channels 10 20)")
-    ap.add_argument("--tf", nargs="+", default=None, metavar="T|CASE=T",
-                    help="final times (default: TG 2, channels 100 (steady), cavity 10)")
-    ap.add_argument("--threads", type=int, default=1,
-                    help="threads for both codes (1: PySPH's serial build; >1: its --openmp)")
-    ap.add_argument("--repeat", type=int, default=3,
-                    help="runs per configuration and code (medians are reported)")
-    ap.add_argument("--repeat-large", type=int, default=1,
-                    help="runs per configuration at or above --large-nx")
+    ap.add_argument(
+        "--schemes",
+        nargs="+",
+        default=None,
+        metavar="S|CASE=S1,S2",
+        help="edacsph schemes (default: every scheme that serves each case)",
+    )
+    ap.add_argument(
+        "--nx",
+        nargs="+",
+        default=None,
+        metavar="N|CASE=N1,N2",
+        help="resolutions (default: TG and cavity 25 50, channels 10 20)",
+    )
+    ap.add_argument(
+        "--tf",
+        nargs="+",
+        default=None,
+        metavar="T|CASE=T",
+        help="final times (default: TG 2, channels 100 (steady), cavity 10)",
+    )
+    ap.add_argument(
+        "--threads",
+        type=int,
+        default=1,
+        help="threads for both codes (1: PySPH's serial build; >1: its --openmp)",
+    )
+    ap.add_argument(
+        "--repeat",
+        type=int,
+        default=3,
+        help="runs per configuration and code (medians are reported)",
+    )
+    ap.add_argument(
+        "--repeat-large", type=int, default=1, help="runs per configuration at or above --large-nx"
+    )
     ap.add_argument("--large-nx", type=int, default=100)
-    ap.add_argument("--pysph", dest="pysph", action="store_true", default=True,
-                    help="run the PySPH peers too (default)")
+    ap.add_argument(
+        "--pysph",
+        dest="pysph",
+        action="store_true",
+        default=True,
+        help="run the PySPH peers too (default)",
+    )
     ap.add_argument("--no-pysph", dest="pysph", action="store_false")
-    ap.add_argument("--pysph-python", default="/usr/bin/python3",
-                    help="interpreter with PySPH installed")
-    ap.add_argument("--native", action="store_true",
-                    help="run edacsph schemes with their own defaults instead of the options "
-                    "matched to PySPH (the WCSPH artificial viscosity and XSPH)")
+    ap.add_argument(
+        "--pysph-python", default="/usr/bin/python3", help="interpreter with PySPH installed"
+    )
+    ap.add_argument(
+        "--native",
+        action="store_true",
+        help="run edacsph schemes with their own defaults instead of the options "
+        "matched to PySPH (the WCSPH artificial viscosity and XSPH)",
+    )
     ap.add_argument("--timeout", type=float, default=1800.0, help="seconds per run")
     ap.add_argument("--keep-pysph-output", metavar="DIR", help="copy PySPH's snapshots here")
     ap.add_argument("--out", default="results.json", help="JSON file to write")
@@ -613,10 +794,17 @@ def main(argv: list[str] | None = None) -> int:
     meta = dict(
         date=_dt.datetime.now().isoformat(timespec="seconds"),
         command="python benchmarks/suite.py " + " ".join(sys.argv[1:] if argv is None else argv),
-        host=platform.node(), machine=platform.machine(), cpu_count=os.cpu_count(),
-        python=sys.version.split()[0], edacsph=getattr(edacsph, "__version__", "?"),
-        edacsph_git=_git_rev(), pysph=pysph_version, threads=args.threads, repeat=args.repeat,
-        native=args.native, loadavg_start=list(os.getloadavg()),
+        host=platform.node(),
+        machine=platform.machine(),
+        cpu_count=os.cpu_count(),
+        python=sys.version.split()[0],
+        edacsph=getattr(edacsph, "__version__", "?"),
+        edacsph_git=_git_rev(),
+        pysph=pysph_version,
+        threads=args.threads,
+        repeat=args.repeat,
+        native=args.native,
+        loadavg_start=list(os.getloadavg()),
         settings="quintic kernel, h = dx, c0 = 10 U, dt = edacsph's stable step for both codes",
     )
     runs: list[dict[str, Any]] = []
@@ -632,8 +820,10 @@ def main(argv: list[str] | None = None) -> int:
         if use_pysph and peer is None:
             note(f"{c} with {s}: PySPH has no matching scheme; edacsph only")
         if peer is not None:
-            wkey = (tuple(sorted((k, str(v)) for k, v in peer.items() if k != "label")),
-                    args.threads)
+            wkey = (
+                tuple(sorted((k, str(v)) for k, v in peer.items() if k != "label")),
+                args.threads,
+            )
             if wkey not in warmed:
                 msg = warm_pysph(args.pysph_python, spec, peer, args.threads, args.timeout)
                 print(f"[pysph] {c} {peer['label']}: {msg}", flush=True)
@@ -647,8 +837,15 @@ def main(argv: list[str] | None = None) -> int:
             _progress(r)
             if peer is not None:
                 load = os.getloadavg()[0]
-                r = run_pysph(args.pysph_python, spec, peer, tf, args.threads, args.timeout,
-                              args.keep_pysph_output)
+                r = run_pysph(
+                    args.pysph_python,
+                    spec,
+                    peer,
+                    tf,
+                    args.threads,
+                    args.timeout,
+                    args.keep_pysph_output,
+                )
                 r.update(rep=rep, loadavg=load)
                 runs.append(r)
                 _progress(r)
@@ -675,20 +872,27 @@ def _write(path: str, meta: dict, runs: list, notes: list, partial: bool) -> lis
 def _progress(r: dict[str, Any]) -> None:
     err = r.get("errors", {}).get(METRICS[r["case"]][0])
     pss = r.get("particle_steps_per_second")
-    print(f"[{r['code']:7s}] {r['case']} {r['scheme']}"
-          f"{' (PySPH ' + r['peer_label'] + ')' if r['code'] == 'pysph' else ''} nx={r['nx']} "
-          f"rep {r['rep']}: {r.get('status')}, {r.get('steps', '?')} steps, "
-          f"run {_fmt(r.get('run_wall'))} s (cpu {_fmt(r.get('run_cpu'))} s), "
-          f"{_fmt(pss and pss / 1e6)} M particle-steps/s, peak RSS "
-          f"{_fmt(r.get('peak_rss_kb', float('nan')) / 1024, '.0f')} MB, "
-          f"{METRICS[r['case']][0]} = {_fmt(err)}, load {r['loadavg']:.1f}"
-          + (f"  [{r.get('message')}]" if r.get("status") != "ok" else ""), flush=True)
+    print(
+        f"[{r['code']:7s}] {r['case']} {r['scheme']}"
+        f"{' (PySPH ' + r['peer_label'] + ')' if r['code'] == 'pysph' else ''} nx={r['nx']} "
+        f"rep {r['rep']}: {r.get('status')}, {r.get('steps', '?')} steps, "
+        f"run {_fmt(r.get('run_wall'))} s (cpu {_fmt(r.get('run_cpu'))} s), "
+        f"{_fmt(pss and pss / 1e6)} M particle-steps/s, peak RSS "
+        f"{_fmt(r.get('peak_rss_kb', float('nan')) / 1024, '.0f')} MB, "
+        f"{METRICS[r['case']][0]} = {_fmt(err)}, load {r['loadavg']:.1f}"
+        + (f"  [{r.get('message')}]" if r.get("status") != "ok" else ""),
+        flush=True,
+    )
 
 
 def _git_rev() -> str | None:
     try:
-        r = subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
-                           capture_output=True, text=True, timeout=10)
+        r = subprocess.run(
+            ["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
         return r.stdout.strip() or None
     except OSError:
         return None

@@ -5,9 +5,8 @@ an ODE (shared/refdata/analytic.md). EDAC handles the free surface.  python exam
 
 import os
 
-import numpy as np
-
 import edacsph
+import numpy as np
 from edacsph import ParticleArray, Scene, lattice
 
 

@@ -5,9 +5,8 @@ azimuthal velocity after a time, with EDAC + transport velocity.   python exampl
 
 import os
 
-import numpy as np
-
 import edacsph
+import numpy as np
 from edacsph import ParticleArray, Scene, lattice
 
 

@@ -6,9 +6,8 @@ crossing the walls.   python examples/hydrostatic_tank.py
 
 import os
 
-import numpy as np
-
 import edacsph
+import numpy as np
 from edacsph import ParticleArray, Scene, lattice, wall_layers
 
 small = os.environ.get("EDACSPH_EXAMPLE_SMALL") == "1"

@@ -5,9 +5,8 @@
 
 import os
 
-import numpy as np
-
 import edacsph
+import numpy as np
 from edacsph import cases
 
 small = os.environ.get("EDACSPH_EXAMPLE_SMALL") == "1"

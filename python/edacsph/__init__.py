@@ -12,10 +12,10 @@ Script a case in a few lines::
 from __future__ import annotations
 
 from . import _core, analysis, cases, data, schemes
+from .geometry import lattice, wall_layers
 from .kernels import Kernel, kernel_names
 from .neighbors import NeighborList, find_neighbors, find_pairs
 from .particles import ParticleArray
-from .geometry import lattice, wall_layers
 from .scene import Scene
 from .simulation import BlowUpError, Interrupted, OutputError, Simulation
 

@@ -78,8 +78,9 @@ def box_bounds(lo: Any, hi: Any, dim: int, name: str = "box") -> tuple[np.ndarra
     return out[0], out[1]
 
 
-def check_inside(points: np.ndarray, lo: np.ndarray, hi: np.ndarray, periodic: list[bool],
-                 name: str = "points") -> None:
+def check_inside(
+    points: np.ndarray, lo: np.ndarray, hi: np.ndarray, periodic: list[bool], name: str = "points"
+) -> None:
     """Raise ValueError for the first point outside [lo, hi] on a non-periodic axis."""
     for a, per in enumerate(periodic):
         if per or len(points) == 0:
@@ -93,8 +94,9 @@ def check_inside(points: np.ndarray, lo: np.ndarray, hi: np.ndarray, periodic: l
             )
 
 
-def check_periodic_radius(radius: float, lo: np.ndarray, hi: np.ndarray,
-                          periodic: list[bool]) -> None:
+def check_periodic_radius(
+    radius: float, lo: np.ndarray, hi: np.ndarray, periodic: list[bool]
+) -> None:
     """A search radius must be at most half of every periodic box length (minimum image)."""
     for a, per in enumerate(periodic):
         length = hi[a] - lo[a]

@@ -77,8 +77,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--re", type=_positive_float, help="Reynolds number")
     run.add_argument("--tf", type=_nonneg_float, help="final time")
     run.add_argument("--dt", type=_positive_float, help="fixed time step (default: stable step)")
-    run.add_argument("-d", "--directory", dest="directory", help="output directory "
-                     "(default: CASE_output)")
+    run.add_argument(
+        "-d", "--directory", dest="directory", help="output directory (default: CASE_output)"
+    )
     run.add_argument("--pfreq", type=_positive_int, default=100, help="snapshot every N steps")
     run.add_argument("--max-steps", dest="max_steps", type=_nonneg_int, help="stop after N steps")
     run.add_argument("--threads", type=_positive_int, help="OpenMP threads")
@@ -88,25 +89,42 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--alpha", type=_nonneg_float, help="EDAC alpha (nu_edac = alpha h c0/8)")
     run.add_argument("--form", choices=["journal", "seed"], help="EDAC form")
     run.add_argument("--perturb", type=_nonneg_float, help="random lattice perturbation / dx")
-    run.add_argument("--fields", help="comma-separated properties to write (positions always); "
-                     "the snapshots are then not restartable")
-    run.add_argument("--float32", action="store_true",
-                     help="write single precision (smaller; not restartable)")
-    run.add_argument("--restart-file", dest="restart_file",
-                     help="continue from this snapshot (same case; scheme and settings from it)")
+    run.add_argument(
+        "--fields",
+        help="comma-separated properties to write (positions always); "
+        "the snapshots are then not restartable",
+    )
+    run.add_argument(
+        "--float32", action="store_true", help="write single precision (smaller; not restartable)"
+    )
+    run.add_argument(
+        "--restart-file",
+        dest="restart_file",
+        help="continue from this snapshot (same case; scheme and settings from it)",
+    )
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     run.set_defaults(func=_run)
 
-    run.add_argument("--no-plots", dest="plots", action="store_false",
-                     help="do not write the figures at the end of the run")
+    run.add_argument(
+        "--no-plots",
+        dest="plots",
+        action="store_false",
+        help="do not write the figures at the end of the run",
+    )
 
     plot = sub.add_parser("plot", help="write the figures of a run directory")
     plot.add_argument("directory")
-    plot.add_argument("--quantity", action="append", dest="quantities",
-                      help="colour fields by p, speed, vorticity or a property (repeatable)")
+    plot.add_argument(
+        "--quantity",
+        action="append",
+        dest="quantities",
+        help="colour fields by p, speed, vorticity or a property (repeatable)",
+    )
     plot.set_defaults(func=_plot)
 
-    anim = sub.add_parser("animate", help="write an animation of a run (mp4, or gif without ffmpeg)")
+    anim = sub.add_parser(
+        "animate", help="write an animation of a run (mp4, or gif without ffmpeg)"
+    )
     anim.add_argument("directory")
     anim.add_argument("--quantity", default="p")
     anim.add_argument("--fps", type=_positive_int, default=10)
@@ -146,7 +164,9 @@ def _run(args: argparse.Namespace) -> int:
         return _restart(args, case)
     scheme_name = args.scheme or case.DEFAULT_SCHEME
     if scheme_name not in schemes.SCHEMES:
-        raise ValueError(f"unknown scheme {scheme_name!r}; choose one of {', '.join(schemes.SCHEMES)}")
+        raise ValueError(
+            f"unknown scheme {scheme_name!r}; choose one of {', '.join(schemes.SCHEMES)}"
+        )
     options = cases.scheme_options(case, scheme_name)
     options.update(_scheme_options(args, schemes.SCHEMES[scheme_name]))
     scheme = schemes.get(scheme_name, **options)
@@ -164,23 +184,40 @@ def _run(args: argparse.Namespace) -> int:
     scene = case.make(**make_args)
     tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
     outdir = args.directory or f"{case.NAME}_output"
-    sim = Simulation(scene, scheme, tf=tf, dt=args.dt, output_dir=outdir, pfreq=args.pfreq,
-                     max_steps=args.max_steps, threads=args.threads, quiet=args.quiet,
-                     output_fields=args.fields, output_float32=args.float32)
+    sim = Simulation(
+        scene,
+        scheme,
+        tf=tf,
+        dt=args.dt,
+        output_dir=outdir,
+        pfreq=args.pfreq,
+        max_steps=args.max_steps,
+        threads=args.threads,
+        quiet=args.quiet,
+        output_fields=args.fields,
+        output_float32=args.float32,
+    )
     if not args.quiet:
-        print(f"edacsph: {case.NAME} with {scheme.name}: {len(scene.fluid)} fluid particles, "
-              f"{0 if scene.wall is None else len(scene.wall)} wall particles, dt = {sim.dt:.4g}, "
-              f"tf = {tf:g}, output in {outdir}/")
+        print(
+            f"edacsph: {case.NAME} with {scheme.name}: {len(scene.fluid)} fluid particles, "
+            f"{0 if scene.wall is None else len(scene.wall)} wall particles, dt = {sim.dt:.4g}, "
+            f"tf = {tf:g}, output in {outdir}/"
+        )
     info = sim.run()
     if not args.quiet:
         errs = case.errors(scene, sim.t) if hasattr(case, "errors") else {}
-        print(f"edacsph: done: {info.steps} steps to t = {info.t:.6g} in {info.wall_time:.2f} s "
-              f"({info.particle_steps_per_second / 1e6:.3g} M particle-steps/s), "
-              f"{len(info.snapshots)} snapshots")
+        print(
+            f"edacsph: done: {info.steps} steps to t = {info.t:.6g} in {info.wall_time:.2f} s "
+            f"({info.particle_steps_per_second / 1e6:.3g} M particle-steps/s), "
+            f"{len(info.snapshots)} snapshots"
+        )
         if errs:
-            print("edacsph: errors against the reference: "
-                  + ", ".join(f"{k} = {v:.4g}" for k, v in errs.items()
-                              if isinstance(v, (int, float))))
+            print(
+                "edacsph: errors against the reference: "
+                + ", ".join(
+                    f"{k} = {v:.4g}" for k, v in errs.items() if isinstance(v, (int, float))
+                )
+            )
     if args.plots:
         from .analysis.plots import plot_run
 
@@ -212,23 +249,37 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
 
     snap = read_snapshot(args.restart_file)
     if snap.get("case") != case.NAME:
-        raise ValueError(f"{args.restart_file} is a snapshot of case {snap.get('case')!r}, "
-                         f"not {case.NAME!r}")
+        raise ValueError(
+            f"{args.restart_file} is a snapshot of case {snap.get('case')!r}, not {case.NAME!r}"
+        )
     if args.scheme and args.scheme != snap.get("scheme"):
-        raise ValueError(f"{args.restart_file} was written by scheme {snap.get('scheme')!r}, "
-                         f"not {args.scheme!r}")
-    fixed = [f for f in ("nx", "re", "dt", "kernel", "hdx", "c0", "alpha", "form", "perturb")
-             if getattr(args, f) is not None]
+        raise ValueError(
+            f"{args.restart_file} was written by scheme {snap.get('scheme')!r}, not {args.scheme!r}"
+        )
+    fixed = [
+        f
+        for f in ("nx", "re", "dt", "kernel", "hdx", "c0", "alpha", "form", "perturb")
+        if getattr(args, f) is not None
+    ]
     if fixed:
         raise ValueError(f"--{fixed[0]} cannot change on restart (the snapshot fixes it)")
     tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
     outdir = args.directory or f"{case.NAME}_output"
-    sim = Simulation.restart(args.restart_file, tf=tf, output_dir=outdir, pfreq=args.pfreq,
-                             max_steps=args.max_steps, threads=args.threads, quiet=args.quiet)
+    sim = Simulation.restart(
+        args.restart_file,
+        tf=tf,
+        output_dir=outdir,
+        pfreq=args.pfreq,
+        max_steps=args.max_steps,
+        threads=args.threads,
+        quiet=args.quiet,
+    )
     info = sim.run()
     if not args.quiet:
-        print(f"edacsph: restarted at step {snap['step']}; done: {info.steps} steps to "
-              f"t = {info.t:.6g}, {len(info.snapshots)} snapshots")
+        print(
+            f"edacsph: restarted at step {snap['step']}; done: {info.steps} steps to "
+            f"t = {info.t:.6g}, {len(info.snapshots)} snapshots"
+        )
     return 0
 
 
@@ -254,8 +305,10 @@ def _demo(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     i, _ = find_pairs(pts, radius, lo=[0, 0], hi=[1, 1], periodic=[True, True])
     dt = time.perf_counter() - t0
-    print(f"{args.n} random points in a periodic unit square, radius {radius:.4g}: "
-          f"{len(i)} pairs ({2 * len(i) / args.n:.1f} neighbours per point) in {dt * 1e3:.1f} ms")
+    print(
+        f"{args.n} random points in a periodic unit square, radius {radius:.4g}: "
+        f"{len(i)} pairs ({2 * len(i) / args.n:.1f} neighbours per point) in {dt * 1e3:.1f} ms"
+    )
     return 0
 
 

@@ -91,15 +91,18 @@ class ParticleArray:
 
     def __getitem__(self, name: str) -> np.ndarray:
         if not self._pa.has(name):
-            raise KeyError(f"particle array {self.name!r} has no property {name!r}; "
-                           f"it has {self.properties}")
+            raise KeyError(
+                f"particle array {self.name!r} has no property {name!r}; it has {self.properties}"
+            )
         return self._pa.view(name)
 
     def __setitem__(self, name: str, value: Any) -> None:
         arr = self[name]
         val = np.asarray(value, dtype=np.float64)
         if val.ndim > 0 and val.shape != arr.shape:
-            raise ValueError(f"property {name!r}: expected {arr.shape[0]} values, got shape {val.shape}")
+            raise ValueError(
+                f"property {name!r}: expected {arr.shape[0]} values, got shape {val.shape}"
+            )
         if not np.isfinite(val).all():
             raise ValueError(f"property {name!r}: values must be finite")
         arr[...] = val
@@ -108,7 +111,9 @@ class ParticleArray:
         pa = self.__dict__.get("_pa")
         if pa is not None and not name.startswith("_") and pa.has(name):
             return pa.view(name)
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute or property {name!r}")
+        raise AttributeError(
+            f"{type(self).__name__!r} object has no attribute or property {name!r}"
+        )
 
     def __setattr__(self, name: str, value: Any) -> None:
         if not name.startswith("_") and self._pa.has(name):
@@ -119,7 +124,11 @@ class ParticleArray:
     # -- geometry --------------------------------------------------------------------------
     def positions(self) -> np.ndarray:
         """A copy of the positions, shape (N, dim)."""
-        return np.column_stack([self[a] for a in AXES[: self.dim]]) if len(self) else np.zeros((0, self.dim))
+        return (
+            np.column_stack([self[a] for a in AXES[: self.dim]])
+            if len(self)
+            else np.zeros((0, self.dim))
+        )
 
     def resize(self, n: int) -> None:
         """Change the particle count (new entries are zero). Views taken before no longer alias."""

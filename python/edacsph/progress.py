@@ -14,8 +14,15 @@ class Progress:
     ``log_every`` seconds. ``quiet``: nothing.
     """
 
-    def __init__(self, t0: float, tf: float, n_particles: int, quiet: bool = False,
-                 stream: TextIO | None = None, log_every: float = 10.0) -> None:
+    def __init__(
+        self,
+        t0: float,
+        tf: float,
+        n_particles: int,
+        quiet: bool = False,
+        stream: TextIO | None = None,
+        log_every: float = 10.0,
+    ) -> None:
         self.stream = stream or sys.stderr
         self.quiet = quiet
         self.t0, self.tf, self.n = t0, tf, n_particles
@@ -27,8 +34,13 @@ class Progress:
         if not quiet and getattr(self.stream, "isatty", lambda: False)():
             from tqdm import tqdm
 
-            self.bar = tqdm(total=tf - t0, initial=0.0, unit="t", file=self.stream,
-                            bar_format="{l_bar}{bar}| t={n:.4g}/{total:.4g} [{elapsed}<{remaining}] {postfix}")
+            self.bar = tqdm(
+                total=tf - t0,
+                initial=0.0,
+                unit="t",
+                file=self.stream,
+                bar_format="{l_bar}{bar}| t={n:.4g}/{total:.4g} [{elapsed}<{remaining}] {postfix}",
+            )
 
     def update(self, t: float, step: int) -> None:
         if self.quiet:
@@ -48,9 +60,12 @@ class Progress:
             self.last = now
             frac = (t - self.t0) / (self.tf - self.t0) if self.tf > self.t0 else 1.0
             eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
-            print(f"edacsph: step {step}, t = {t:.6g} / {self.tf:.6g} ({100 * frac:.0f} %), "
-                  f"{rate / 1e6:.3g} M particle-steps/s, ETA {eta:.0f} s", file=self.stream,
-                  flush=True)
+            print(
+                f"edacsph: step {step}, t = {t:.6g} / {self.tf:.6g} ({100 * frac:.0f} %), "
+                f"{rate / 1e6:.3g} M particle-steps/s, ETA {eta:.0f} s",
+                file=self.stream,
+                flush=True,
+            )
 
     def close(self) -> None:
         if self.bar is not None:

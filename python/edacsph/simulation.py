@@ -12,15 +12,29 @@ import numpy as np
 
 from . import _core
 from . import schemes as _schemes
-from .progress import Progress
 from .io.hdf5 import FORMAT_VERSION, snapshot_name, write_snapshot
 from .io.xdmf import write_xdmf
+from .progress import Progress
 from .scene import Scene
 
-
 # Parameters a scheme derives (not part of the scene): dropped when a scene is rebuilt from a file.
-_NUMERICAL_KEYS = {"h", "dx", "c0", "kernel", "hdx", "eta", "eta2", "scheme_options", "dt", "form",
-                   "alpha", "clamp_wall_pressure", "nu_edac", "pb", "pb_factor"}
+_NUMERICAL_KEYS = {
+    "h",
+    "dx",
+    "c0",
+    "kernel",
+    "hdx",
+    "eta",
+    "eta2",
+    "scheme_options",
+    "dt",
+    "form",
+    "alpha",
+    "clamp_wall_pressure",
+    "nu_edac",
+    "pb",
+    "pb_factor",
+}
 
 
 class BlowUpError(RuntimeError):
@@ -66,12 +80,25 @@ class Simulation:
     reorder_every : sort the fluid by cell every this many steps (memory locality)
     """
 
-    def __init__(self, scene: Scene, scheme: Any = "edac", *, tf: float, dt: float | None = None,
-                 output_dir: str | Path | None = None, pfreq: int = 100,
-                 max_steps: int | None = None, threads: int | None = None,
-                 reorder_every: int = 25, quiet: bool = True, output_fields: Any = None,
-                 output_float32: bool = False, xdmf: bool = True, _restart: dict | None = None,
-                 **scheme_options: Any) -> None:
+    def __init__(
+        self,
+        scene: Scene,
+        scheme: Any = "edac",
+        *,
+        tf: float,
+        dt: float | None = None,
+        output_dir: str | Path | None = None,
+        pfreq: int = 100,
+        max_steps: int | None = None,
+        threads: int | None = None,
+        reorder_every: int = 25,
+        quiet: bool = True,
+        output_fields: Any = None,
+        output_float32: bool = False,
+        xdmf: bool = True,
+        _restart: dict | None = None,
+        **scheme_options: Any,
+    ) -> None:
         self.scene = scene
         self.scheme = _schemes.get(scheme, **scheme_options)
         if not (isinstance(tf, (int, float)) and math.isfinite(tf) and tf >= 0):
@@ -112,8 +139,10 @@ class Simulation:
             known = set().union(*(pa.properties for pa in scene.arrays().values()))
             unknown = [f for f in self.output_fields if f not in known]
             if unknown:
-                raise ValueError(f"output_fields: no particle property {unknown[0]!r} "
-                                 f"(there are: {', '.join(sorted(known))})")
+                raise ValueError(
+                    f"output_fields: no particle property {unknown[0]!r} "
+                    f"(there are: {', '.join(sorted(known))})"
+                )
         scene.check_particles()
         if _restart is None:
             self._check_not_in_walls()
@@ -132,8 +161,9 @@ class Simulation:
             self.step_count = int(_restart["step"])
 
     @classmethod
-    def restart(cls, path: str | Path, *, tf: float, output_dir: str | Path | None = None,
-                **kwargs: Any) -> Simulation:
+    def restart(
+        cls, path: str | Path, *, tf: float, output_dir: str | Path | None = None, **kwargs: Any
+    ) -> Simulation:
         """Continue a run from a snapshot written by :meth:`write`.
 
         The scene, the scheme (with its options), the time step and every stored rate come from
@@ -147,11 +177,15 @@ class Simulation:
             if key not in snap:
                 raise ValueError(f"{path}: snapshot lacks {key!r}; it cannot be restarted")
         if not snap.get("restartable", 1):
-            raise ValueError(f"{path}: written with selected fields or float32, so it lacks the "
-                             "full integrator state; it cannot be restarted exactly")
+            raise ValueError(
+                f"{path}: written with selected fields or float32, so it lacks the "
+                "full integrator state; it cannot be restarted exactly"
+            )
         if snap.get("format_version") != FORMAT_VERSION:
-            raise ValueError(f"{path}: snapshot format version {snap.get('format_version')} is "
-                             f"not {FORMAT_VERSION}; it cannot be restarted by this version")
+            raise ValueError(
+                f"{path}: snapshot format version {snap.get('format_version')} is "
+                f"not {FORMAT_VERSION}; it cannot be restarted by this version"
+            )
         params = snap["params"]
         arrays = {}
         for name, props in snap["arrays"].items():
@@ -162,12 +196,27 @@ class Simulation:
         if "fluid" not in arrays:
             raise ValueError(f"{path}: snapshot has no fluid particles")
         scene_params = {k: v for k, v in params.items() if k not in _NUMERICAL_KEYS}
-        scene = Scene(str(snap["case"]), int(snap["dim"]), snap["lo"], snap["hi"],
-                      [bool(v) for v in snap["periodic"]], float(params["dx"]), arrays["fluid"],
-                      arrays.get("wall"), scene_params)
+        scene = Scene(
+            str(snap["case"]),
+            int(snap["dim"]),
+            snap["lo"],
+            snap["hi"],
+            [bool(v) for v in snap["periodic"]],
+            float(params["dx"]),
+            arrays["fluid"],
+            arrays.get("wall"),
+            scene_params,
+        )
         scheme = _schemes.get(str(snap["scheme"]), **params.get("scheme_options", {}))
-        return cls(scene, scheme, tf=tf, dt=float(params["dt"]), output_dir=output_dir,
-                   _restart=snap, **kwargs)
+        return cls(
+            scene,
+            scheme,
+            tf=tf,
+            dt=float(params["dt"]),
+            output_dir=output_dir,
+            _restart=snap,
+            **kwargs,
+        )
 
     # -- set-up --------------------------------------------------------------------------------
     def _allocate(self) -> None:
@@ -185,7 +234,9 @@ class Simulation:
                     raise ValueError(f"{pa.name}: the scene must set property {name!r}")
                 if not (pa[name] > 0).all():
                     i = int(np.argmin(pa[name] > 0))
-                    raise ValueError(f"{pa.name} particle {i}: {name} must be positive, got {pa[name][i]}")
+                    raise ValueError(
+                        f"{pa.name} particle {i}: {name} must be positive, got {pa[name][i]}"
+                    )
 
     def _check_not_in_walls(self) -> None:
         """A fluid particle closer than dx/2 to a wall particle is inside the wall: refuse it."""
@@ -219,8 +270,15 @@ class Simulation:
                     f"the kernel support {radius:.4g} is too large for the periodic axis "
                     f"{'xyz'[a]} of length {length:.4g} (it must be at most half of it)"
                 )
-        return cls(sc.fluid.core, wall, list(sc.lo), list(sc.hi), sc.periodic,
-                   self.scheme.kernel.kind, self.params["h"])
+        return cls(
+            sc.fluid.core,
+            wall,
+            list(sc.lo),
+            list(sc.hi),
+            sc.periodic,
+            self.scheme.kernel.kind,
+            self.params["h"],
+        )
 
     def _prepare_output(self) -> None:
         d = self.output_dir
@@ -244,15 +302,28 @@ class Simulation:
         path = self.output_dir / snapshot_name(self.scene.case, self.step_count)
         sc = self.scene
         try:
-            write_snapshot(path, t=self.t, step=self.step_count, dim=sc.dim,
-                           scheme=self.scheme.name, case=sc.case, params=self.all_params(),
-                           arrays=sc.arrays(),
-                           extra_attrs=dict(lo=np.asarray(sc.lo), hi=np.asarray(sc.hi),
-                                            periodic=np.asarray(sc.periodic, dtype=np.int8)),
-                           fields=(self.scheme.restart_fields(sc.dim) if self.output_fields is None
-                                   else self.output_fields),
-                           float32=self.output_float32,
-                           restartable=self.output_fields is None)
+            write_snapshot(
+                path,
+                t=self.t,
+                step=self.step_count,
+                dim=sc.dim,
+                scheme=self.scheme.name,
+                case=sc.case,
+                params=self.all_params(),
+                arrays=sc.arrays(),
+                extra_attrs=dict(
+                    lo=np.asarray(sc.lo),
+                    hi=np.asarray(sc.hi),
+                    periodic=np.asarray(sc.periodic, dtype=np.int8),
+                ),
+                fields=(
+                    self.scheme.restart_fields(sc.dim)
+                    if self.output_fields is None
+                    else self.output_fields
+                ),
+                float32=self.output_float32,
+                restartable=self.output_fields is None,
+            )
             if self.xdmf:
                 write_xdmf(self.output_dir, sc.case)
         except OSError as exc:
@@ -312,8 +383,7 @@ class Simulation:
                     self.scheme.step(self.system, dt, self.t, reorder)
                 except ValueError as exc:  # the core refused the state mid-step (NaN, escape)
                     raise BlowUpError(
-                        f"blow-up at step {self.step_count + 1}, t = {self.t + dt:.6g}: "
-                        f"fluid {exc}"
+                        f"blow-up at step {self.step_count + 1}, t = {self.t + dt:.6g}: fluid {exc}"
                     ) from None
                 self.step_count += 1
                 steps_done += 1
@@ -335,8 +405,9 @@ class Simulation:
             self.write()
         if stop:
             where = f"; final snapshot {self.info.snapshots[-1]}" if self.info.snapshots else ""
-            raise Interrupted(f"stopped by {stop[0]} at step {self.step_count}, "
-                              f"t = {self.t:.6g}{where}")
+            raise Interrupted(
+                f"stopped by {stop[0]} at step {self.step_count}, t = {self.t:.6g}{where}"
+            )
         return self.info
 
 

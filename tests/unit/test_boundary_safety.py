@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from edacsph import ParticleArray, _core, find_pairs
 
 
@@ -27,7 +26,11 @@ def test_wrappers_copy_explicitly_and_agree():
     rng = np.random.default_rng(2)
     base = rng.random((400, 2))
     ref = set(zip(*[a.tolist() for a in find_pairs(np.ascontiguousarray(base[::2]), 0.1)]))
-    for variant in (base[::2], np.asfortranarray(base[::2]), base[::2].astype(np.float32).astype(np.float64)):
+    for variant in (
+        base[::2],
+        np.asfortranarray(base[::2]),
+        base[::2].astype(np.float32).astype(np.float64),
+    ):
         got = set(zip(*[a.tolist() for a in find_pairs(variant, 0.1)]))
         assert got == ref
     pa = ParticleArray("f", n=4)

@@ -13,10 +13,9 @@ from __future__ import annotations
 
 import csv
 
+import edacsph
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import Simulation, cases
 from edacsph.analysis import (
     average_profiles,
@@ -88,8 +87,9 @@ def test_ghia_tables_shipped_and_read():
 
 def test_suspect_entries_are_the_flagged_ones():
     with reference_file("ghia1982_flags.csv").open("r", encoding="utf-8") as fh:
-        flagged = {(int(r["re"]), r["line"][0], round(float(r["coord"]), 4))
-                   for r in csv.DictReader(fh)}
+        flagged = {
+            (int(r["re"]), r["line"][0], round(float(r["coord"]), 4)) for r in csv.DictReader(fh)
+        }
     assert SUSPECT <= flagged
 
 

@@ -44,7 +44,8 @@ MIN_ORDER = {
 @pytest.fixture(scope="module")
 def measured():
     return {
-        case: {nx: run_channel_errors(case, nx, TIMES) for nx in RESOLUTIONS} for case in ("poiseuille", "couette")
+        case: {nx: run_channel_errors(case, nx, TIMES) for nx in RESOLUTIONS}
+        for case in ("poiseuille", "couette")
     }
 
 

@@ -12,17 +12,35 @@ import xml.etree.ElementTree as ET
 
 import h5py
 import pytest
-
 from edacsph.io import list_snapshots, read_snapshot
 
-RUN = [sys.executable, "-m", "edacsph.cli", "run", "taylor_green", "--nx", "24", "--tf", "1000",
-       "--pfreq", "2", "--threads", "1", "-q"]
+RUN = [
+    sys.executable,
+    "-m",
+    "edacsph.cli",
+    "run",
+    "taylor_green",
+    "--nx",
+    "24",
+    "--tf",
+    "1000",
+    "--pfreq",
+    "2",
+    "--threads",
+    "1",
+    "-q",
+]
 
 
 def start(tmp_path):
     env = dict(os.environ, OMP_NUM_THREADS="1")
-    return subprocess.Popen(RUN + ["-d", str(tmp_path)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=env)
+    return subprocess.Popen(
+        RUN + ["-d", str(tmp_path)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
 
 
 def wait_for_snapshots(tmp_path, count, timeout=120):

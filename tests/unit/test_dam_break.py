@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import edacsph
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import cases
 
 DB = cases.get("dam_break")
@@ -40,8 +39,9 @@ def test_edac_front_follows_experiment(form):
     """nx = 10 (200 fluid particles) to t = 0.4 (T = 1.77): the front is within 10 % of
     Koshizuka & Oka's. Measured: 5.96 % (journal), 7.2 % (seed); at T = 1.33 1.1 % and 3.1 %."""
     scene = DB.make(nx=10)
-    sim = edacsph.Simulation(scene, "edac", tf=0.4, form=form,
-                             **cases.scheme_options("dam_break", "edac"))
+    sim = edacsph.Simulation(
+        scene, "edac", tf=0.4, form=form, **cases.scheme_options("dam_break", "edac")
+    )
     sim.run()
     e = DB.errors(scene, sim.t)
     assert e["front"] > 1.8  # it moved

@@ -6,10 +6,9 @@ thread count cannot change any floating-point sum."""
 
 from __future__ import annotations
 
+import edacsph
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import cases
 
 RUNS = [
@@ -25,7 +24,9 @@ def run(case, scheme, make, opts, threads):
     try:
         scene = cases.get(case).make(**make)
         edacsph.Simulation(scene, scheme, tf=1e3, max_steps=60, **opts).run()
-        return {name: {p: pa[p].copy() for p in pa.properties} for name, pa in scene.arrays().items()}
+        return {
+            name: {p: pa[p].copy() for p in pa.properties} for name, pa in scene.arrays().items()
+        }
     finally:
         edacsph.set_threads(2)
 
@@ -38,5 +39,6 @@ def test_bitwise_identical_across_threads_and_repeats(case, scheme, make, opts):
     for other in (b, c):
         for name in a:
             for prop in a[name]:
-                np.testing.assert_array_equal(a[name][prop], other[name][prop],
-                                              err_msg=f"{case} {scheme} {name}.{prop}")
+                np.testing.assert_array_equal(
+                    a[name][prop], other[name][prop], err_msg=f"{case} {scheme} {name}.{prop}"
+                )

@@ -22,8 +22,12 @@ def test_bad_input_gets_clear_error(entry, tmp_path):
 
 @pytest.mark.parametrize("ident,argv,code,msg", CLI_CATALOGUE, ids=[c[0] for c in CLI_CATALOGUE])
 def test_cli_bad_input_one_line(ident, argv, code, msg, tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "edacsph.cli", *argv, "-d", str(tmp_path / "o")],
-                          capture_output=True, text=True, cwd=tmp_path)
+    proc = subprocess.run(
+        [sys.executable, "-m", "edacsph.cli", *argv, "-d", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert proc.returncode == code
     assert msg in proc.stderr
     assert "Traceback" not in proc.stderr

@@ -6,11 +6,10 @@ import json
 import subprocess
 import sys
 
+import edacsph
 import h5py
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import cases, cli
 from edacsph.io import list_snapshots, read_snapshot
 
@@ -68,8 +67,23 @@ def test_cli_run_and_cases(tmp_path, capsys):
     out = capsys.readouterr().out
     for name in cases.names():
         assert name in out
-    rc = cli.main(["run", "taylor_green", "--nx", "10", "--tf", "0.01", "-d", str(tmp_path), "-q",
-                   "--pfreq", "5", "--threads", "1"])
+    rc = cli.main(
+        [
+            "run",
+            "taylor_green",
+            "--nx",
+            "10",
+            "--tf",
+            "0.01",
+            "-d",
+            str(tmp_path),
+            "-q",
+            "--pfreq",
+            "5",
+            "--threads",
+            "1",
+        ]
+    )
     assert rc == 0
     assert capsys.readouterr().out == ""
     snaps = list_snapshots(tmp_path)
@@ -94,10 +108,22 @@ def test_cli_bad_input_exits_with_message(argv, msg, capsys, tmp_path):
     assert msg in err and "Traceback" not in err and err.count("\n") == 1
 
 
-@pytest.mark.parametrize("flag,value", [("--nx", "0"), ("--nx", "ten"), ("--tf", "-1"),
-                                        ("--pfreq", "0"), ("--threads", "-2"), ("--re", "nan")])
+@pytest.mark.parametrize(
+    "flag,value",
+    [
+        ("--nx", "0"),
+        ("--nx", "ten"),
+        ("--tf", "-1"),
+        ("--pfreq", "0"),
+        ("--threads", "-2"),
+        ("--re", "nan"),
+    ],
+)
 def test_cli_flag_values_out_of_range(flag, value):
-    proc = subprocess.run([sys.executable, "-m", "edacsph.cli", "run", "taylor_green", flag, value],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "edacsph.cli", "run", "taylor_green", flag, value],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 2
     assert "expected" in proc.stderr and "Traceback" not in proc.stderr

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
+import edacsph
 import numpy as np
 import pytest
-from scipy import integrate
-
-import edacsph
 from edacsph import Kernel
+from scipy import integrate
 
 NAMES = edacsph.kernel_names()
 
@@ -20,8 +19,13 @@ def test_integral_is_one(name, dim):
     shell = (lambda r: 2 * np.pi * r) if dim == 2 else (lambda r: 4 * np.pi * r * r)
     breaks = [h * q for q in (1.0, 2.0) if q < k.support_factor]
     val, _ = integrate.quad(
-        lambda r: k.value(np.array([r]), h)[0] * shell(r), 0.0, k.radius(h), points=breaks,
-        epsabs=1e-13, epsrel=1e-13, limit=200,
+        lambda r: k.value(np.array([r]), h)[0] * shell(r),
+        0.0,
+        k.radius(h),
+        points=breaks,
+        epsabs=1e-13,
+        epsrel=1e-13,
+        limit=200,
     )
     assert abs(val - 1.0) < 1e-6
 
@@ -50,9 +54,9 @@ def test_gradient_vector_matches_finite_difference(name, dim):
     for a in range(dim):
         e = np.zeros(dim)
         e[a] = eps
-        fd = (k.value(np.linalg.norm(x + e, axis=1), h) - k.value(np.linalg.norm(x - e, axis=1), h)) / (
-            2 * eps
-        )
+        fd = (
+            k.value(np.linalg.norm(x + e, axis=1), h) - k.value(np.linalg.norm(x - e, axis=1), h)
+        ) / (2 * eps)
         np.testing.assert_allclose(g[:, a], fd, atol=1e-6 * np.abs(g).max())
     # Symmetry: grad_i W_ij = -grad_j W_ji.
     np.testing.assert_array_equal(k.gradient(-x, h), -g)

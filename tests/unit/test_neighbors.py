@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
+import edacsph
 import numpy as np
 import pytest
 from conftest import brute_force_pairs
-
-import edacsph
 from edacsph import find_neighbors, find_pairs
 
 
@@ -200,7 +199,10 @@ BAD = [
     (dict(radius=-1.0), "radius must be a positive"),
     (dict(radius=float("nan")), "radius must be a positive"),
     (dict(radius="big"), "radius must be a number"),
-    (dict(lo=[0, 0], hi=[1, 1], points=np.array([[0.5, 1.5]])), r"point 0 lies outside the box along axis y"),
+    (
+        dict(lo=[0, 0], hi=[1, 1], points=np.array([[0.5, 1.5]])),
+        r"point 0 lies outside the box along axis y",
+    ),
     (dict(lo=[0, 0], hi=[1, 1], points=np.array([[-0.1, 0.5]])), r"outside the box along axis x"),
     (dict(lo=[0, 1], hi=[1, 1]), r"lo must be less than hi along axis y"),
     (dict(lo=[0, 0, 0], hi=[1, 1]), "lo must have 2 entries"),
@@ -208,8 +210,14 @@ BAD = [
     (dict(periodic=[True, True]), "periodic axes need the box"),
     (dict(lo=[0, 0], hi=[1, 1], periodic=[True]), "expected 2 entries"),
     (dict(lo=[0, 0], hi=[1, 1], periodic=[1, 0]), r"periodic\[0\] \(axis x\): expected a bool"),
-    (dict(lo=[0, 0], hi=[1, 0.5], periodic=[False, True], radius=0.3), "too large for the periodic axis y"),
-    (dict(lo=[0, 0], hi=[0.5, 1], periodic=[True, False], radius=0.3), "too large for the periodic axis x"),
+    (
+        dict(lo=[0, 0], hi=[1, 0.5], periodic=[False, True], radius=0.3),
+        "too large for the periodic axis y",
+    ),
+    (
+        dict(lo=[0, 0], hi=[0.5, 1], periodic=[True, False], radius=0.3),
+        "too large for the periodic axis x",
+    ),
     (dict(lo=[0, np.nan], hi=[1, 1]), "not finite"),
 ]
 

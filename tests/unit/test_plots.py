@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import edacsph
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import cases, cli
 from edacsph.analysis.interpolate import vorticity
 from edacsph.analysis.plots import animate_run, plot_run
@@ -37,8 +36,14 @@ def test_vorticity_of_taylor_green_matches_exact():
     kernel's smoothing of a wave with k h = 0.21."""
     scene = cases.get("taylor_green").make(nx=30)
     sim = edacsph.Simulation(scene, "edac-tv", tf=0.0, output_dir=None)
-    snap = dict(arrays={"fluid": {p: scene.fluid[p] for p in scene.fluid.properties}},
-                params=sim.all_params(), lo=scene.lo, hi=scene.hi, periodic=scene.periodic, dim=2)
+    snap = dict(
+        arrays={"fluid": {p: scene.fluid[p] for p in scene.fluid.properties}},
+        params=sim.all_params(),
+        lo=scene.lo,
+        hi=scene.hi,
+        periodic=scene.periodic,
+        dim=2,
+    )
     w = vorticity(snap)
     k = 2 * np.pi
     exact = 2 * k * np.cos(k * scene.fluid.x) * np.cos(k * scene.fluid.y)
@@ -46,8 +51,25 @@ def test_vorticity_of_taylor_green_matches_exact():
 
 
 def test_cli_plot_and_animate(tmp_path, capsys):
-    assert cli.main(["run", "taylor_green", "--nx", "10", "--tf", "0.02", "--pfreq", "5", "-d",
-                     str(tmp_path), "-q", "--no-plots"]) == 0
+    assert (
+        cli.main(
+            [
+                "run",
+                "taylor_green",
+                "--nx",
+                "10",
+                "--tf",
+                "0.02",
+                "--pfreq",
+                "5",
+                "-d",
+                str(tmp_path),
+                "-q",
+                "--no-plots",
+            ]
+        )
+        == 0
+    )
     assert not list(tmp_path.glob("*.png"))
     assert cli.main(["plot", str(tmp_path)]) == 0
     assert list(tmp_path.glob("*.png"))

@@ -3,11 +3,10 @@ as the uninterrupted run."""
 
 from __future__ import annotations
 
+import edacsph
 import h5py
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import cases, cli
 from edacsph.io import list_snapshots, read_snapshot
 
@@ -26,8 +25,9 @@ SETUPS = [
 def test_restart_is_bitwise(tmp_path, case, scheme, make, opts):
     mod = cases.get(case)
     full = tmp_path / "full"
-    sim = edacsph.Simulation(mod.make(**make), scheme, tf=1e3, max_steps=60, output_dir=full,
-                             pfreq=20, **opts)
+    sim = edacsph.Simulation(
+        mod.make(**make), scheme, tf=1e3, max_steps=60, output_dir=full, pfreq=20, **opts
+    )
     sim.run()
     snaps = list_snapshots(full)
     start = [p for p in snaps if read_snapshot(p)["step"] == 20][0]
@@ -50,8 +50,14 @@ def test_restart_is_bitwise(tmp_path, case, scheme, make, opts):
 
 def test_selected_fields_or_float32_are_not_restartable(tmp_path):
     scene = cases.get("taylor_green").make(nx=10)
-    edacsph.Simulation(scene, "edac-tv", tf=1e-3, output_dir=tmp_path, output_fields=["u", "p"],
-                       output_float32=True).run()
+    edacsph.Simulation(
+        scene,
+        "edac-tv",
+        tf=1e-3,
+        output_dir=tmp_path,
+        output_fields=["u", "p"],
+        output_float32=True,
+    ).run()
     snap = list_snapshots(tmp_path)[-1]
     with h5py.File(snap) as f:
         assert set(f["fluid"]) == {"x", "y", "u", "p"} and f["fluid/u"].dtype == np.float32
@@ -64,12 +70,42 @@ def test_selected_fields_or_float32_are_not_restartable(tmp_path):
 
 def test_cli_restart(tmp_path, capsys):
     d = tmp_path / "run"
-    assert cli.main(["run", "couette", "--nx", "8", "--max-steps", "30", "--pfreq", "10", "-d",
-                     str(d), "-q"]) == 0
+    assert (
+        cli.main(
+            [
+                "run",
+                "couette",
+                "--nx",
+                "8",
+                "--max-steps",
+                "30",
+                "--pfreq",
+                "10",
+                "-d",
+                str(d),
+                "-q",
+            ]
+        )
+        == 0
+    )
     snap = [p for p in list_snapshots(d) if p.name.endswith("000010.h5")][0]
     d2 = tmp_path / "again"
-    assert cli.main(["run", "couette", "--restart-file", str(snap), "--max-steps", "30", "-d",
-                     str(d2), "-q"]) == 0
+    assert (
+        cli.main(
+            [
+                "run",
+                "couette",
+                "--restart-file",
+                str(snap),
+                "--max-steps",
+                "30",
+                "-d",
+                str(d2),
+                "-q",
+            ]
+        )
+        == 0
+    )
     a = read_snapshot(list_snapshots(d)[-1])["arrays"]["fluid"]["u"]
     b = read_snapshot(list_snapshots(d2)[-1])["arrays"]["fluid"]["u"]
     np.testing.assert_array_equal(a, b)

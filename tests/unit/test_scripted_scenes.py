@@ -32,6 +32,11 @@ def test_gresho_chan_vortex_holds():
 
 def test_examples_are_short():
     for name in ("elliptical_drop.py", "gresho_chan.py", "hydrostatic_tank.py"):
-        code = [ln for ln in (Path(__file__).resolve().parents[2] / "examples" / name).read_text()
-                .splitlines() if ln.strip() and not ln.strip().startswith("#")]
+        code = [
+            ln
+            for ln in (Path(__file__).resolve().parents[2] / "examples" / name)
+            .read_text()
+            .splitlines()
+            if ln.strip() and not ln.strip().startswith("#")
+        ]
         assert len(code) <= 60, name

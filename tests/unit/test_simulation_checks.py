@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import edacsph
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import cases
 from edacsph.io import list_snapshots
 
@@ -66,7 +65,10 @@ def test_blow_up_stops_with_message_and_keeps_last_snapshot(tmp_path):
     sc = cases.get("poiseuille").make(nx=10, layers=3)
     sim = edacsph.Simulation(sc, "edac", tf=1e4, output_dir=tmp_path, pfreq=2)
     sim.dt *= 50
-    with pytest.raises(edacsph.BlowUpError, match=r"blow-up at step \d+, t = .*(non-finite|escaped|outside the box|not finite)"):
+    with pytest.raises(
+        edacsph.BlowUpError,
+        match=r"blow-up at step \d+, t = .*(non-finite|escaped|outside the box|not finite)",
+    ):
         sim.run()
     snaps = list_snapshots(tmp_path)
     assert snaps

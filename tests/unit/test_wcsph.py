@@ -7,10 +7,9 @@ the thread count) and are stated next to each test with the measured value.
 
 from __future__ import annotations
 
+import edacsph
 import numpy as np
 import pytest
-
-import edacsph
 from edacsph import ParticleArray, Scene, Simulation, _core, cases, lattice, schemes
 from edacsph.schemes.wcsph import WCSPH
 
@@ -116,8 +115,11 @@ def reference_rates(sc, P, kern, opts):
     arho += (opts["delta"] * h * c0 * 2 * (rhoi - rhoj) * Fij / (r * r + eta2) * mj / rhoj).sum(1)
     vx = (uij * d).sum(-1)
     mu = h * vx / (r * r + eta2)
-    Pi = np.where(vx < 0, (-opts["alpha"] * 0.5 * (ci + cj) * mu + opts["beta"] * mu * mu)
-                  / (0.5 * (rhoi + rhoj)), 0.0)
+    Pi = np.where(
+        vx < 0,
+        (-opts["alpha"] * 0.5 * (ci + cj) * mu + opts["beta"] * mu * mu) / (0.5 * (rhoi + rhoj)),
+        0.0,
+    )
 
     def R(p, rho):
         return np.where(p > 0, 0.01 * p, 0.2 * np.abs(p)) / rho**2
@@ -212,8 +214,17 @@ def test_linear_momentum_conserved_in_periodic_box():
     sc = periodic_random_box()
     f = sc.fluid
     p0 = np.array([(f.m * f.u).sum(), (f.m * f.v).sum()])
-    sim = Simulation(sc, "wcsph", tf=1.0, max_steps=50, alpha=0.5, beta=0.5,
-                     tensile_correction=True, delta=0.1, xsph=0.5)
+    sim = Simulation(
+        sc,
+        "wcsph",
+        tf=1.0,
+        max_steps=50,
+        alpha=0.5,
+        beta=0.5,
+        tensile_correction=True,
+        delta=0.1,
+        xsph=0.5,
+    )
     sim.run()
     assert sim.step_count == 50
     p1 = np.array([(f.m * f.u).sum(), (f.m * f.v).sum()])
@@ -228,13 +239,33 @@ def test_linear_momentum_conserved_in_3d():
     rng = np.random.default_rng(11)
     pts = np.mod(lattice([0.0] * 3, [1.0] * 3, dx) + 0.2 * dx * rng.uniform(-1, 1, (n**3, 3)), 1.0)
     vel = rng.standard_normal((n**3, 3))
-    f = ParticleArray("fluid", dim=3, x=pts[:, 0], y=pts[:, 1], z=pts[:, 2], u=vel[:, 0],
-                      v=vel[:, 1], w=vel[:, 2], m=dx**3, rho=1.0 + 0.01 * rng.uniform(-1, 1, n**3))
-    sc = Scene("box3d", 3, [0.0] * 3, [1.0] * 3, [True] * 3, dx, f, None,
-               dict(rho0=1.0, nu=0.01, U=1.0, g=[0.0, 0.0, 0.0]))
+    f = ParticleArray(
+        "fluid",
+        dim=3,
+        x=pts[:, 0],
+        y=pts[:, 1],
+        z=pts[:, 2],
+        u=vel[:, 0],
+        v=vel[:, 1],
+        w=vel[:, 2],
+        m=dx**3,
+        rho=1.0 + 0.01 * rng.uniform(-1, 1, n**3),
+    )
+    sc = Scene(
+        "box3d",
+        3,
+        [0.0] * 3,
+        [1.0] * 3,
+        [True] * 3,
+        dx,
+        f,
+        None,
+        dict(rho0=1.0, nu=0.01, U=1.0, g=[0.0, 0.0, 0.0]),
+    )
     mom = [(f.m * f[c]).sum() for c in "uvw"]
-    sim = Simulation(sc, "wcsph", tf=1.0, max_steps=10, tensile_correction=True, delta=0.1,
-                     xsph=0.5)
+    sim = Simulation(
+        sc, "wcsph", tf=1.0, max_steps=10, tensile_correction=True, delta=0.1, xsph=0.5
+    )
     sim.run()
     scale = (f.m * np.sqrt(f.u**2 + f.v**2 + f.w**2)).sum()
     change = [abs((f.m * f[c]).sum() - m0) for c, m0 in zip("uvw", mom, strict=True)]
@@ -308,8 +339,17 @@ def hydrostatic_box(nx=16, layers=3, H=1.0, g=1.0, rho0=1.0, c0=10.0, gamma=7.0,
     m = rho0 * dx * dx
     fluid = ParticleArray("fluid", dim=2, x=fl[:, 0], y=fl[:, 1], m=m, rho=rho)
     wall = ParticleArray("wall", dim=2, x=wl[:, 0], y=wl[:, 1], m=m, rho=rho0)
-    return Scene("hydrostatic", 2, [-layers * dx] * 2, [H + layers * dx] * 2, [False, False], dx,
-                 fluid, wall, dict(rho0=rho0, nu=nu, U=np.sqrt(g * H), g=[0.0, -g], H=H))
+    return Scene(
+        "hydrostatic",
+        2,
+        [-layers * dx] * 2,
+        [H + layers * dx] * 2,
+        [False, False],
+        dx,
+        fluid,
+        wall,
+        dict(rho0=rho0, nu=nu, U=np.sqrt(g * H), g=[0.0, -g], H=H),
+    )
 
 
 def test_hydrostatic_box_stays_at_rest():
@@ -354,8 +394,10 @@ def test_taylor_green_clumps_without_artificial_viscosity():
     vortex cores add to it. Artificial viscosity or Monaghan's artificial pressure prevents it."""
     tg = cases.get("taylor_green")
     found = {}
-    for label, opts in (("alpha0", dict(alpha=0.0)),
-                        ("tensile", dict(alpha=0.0, tensile_correction=True))):
+    for label, opts in (
+        ("alpha0", dict(alpha=0.0)),
+        ("tensile", dict(alpha=0.0, tensile_correction=True)),
+    ):
         sc = tg.make(nx=25)
         Simulation(sc, "wcsph", tf=0.3, **opts).run()
         found[label] = clumping(sc)

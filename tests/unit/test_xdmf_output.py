@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
+import edacsph
 import h5py
 import numpy as np
-
-import edacsph
 from edacsph import cases
 from edacsph.io import list_snapshots
 
@@ -47,8 +46,16 @@ def test_snapshot_sizes(tmp_path):
     n = len(scene.fluid)
     full = list_snapshots(d1)[-1].stat().st_size / n
     scene = cases.get("taylor_green").make(nx=50)
-    edacsph.Simulation(scene, "edac", tf=1e3, max_steps=5, output_dir=d2, pfreq=5,
-                       output_fields="u,v,p", output_float32=True).run()
+    edacsph.Simulation(
+        scene,
+        "edac",
+        tf=1e3,
+        max_steps=5,
+        output_dir=d2,
+        pfreq=5,
+        output_fields="u,v,p",
+        output_float32=True,
+    ).run()
     small = list_snapshots(d2)[-1].stat().st_size / n
     assert full < 60 and small < 20
     assert np.isfinite(full)

@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 
 import pytest
-
 from conftest import run_channel_errors
 
 pytestmark = pytest.mark.slow

@@ -22,8 +22,13 @@ from ..data import ghia1982
 from ..io.hdf5 import list_snapshots, read_snapshot
 from .interpolate import interpolate_arrays
 
-__all__ = ["average_profiles", "centreline_profiles", "ghia_errors", "plot_centrelines",
-           "sample_coordinates"]
+__all__ = [
+    "average_profiles",
+    "centreline_profiles",
+    "ghia_errors",
+    "plot_centrelines",
+    "sample_coordinates",
+]
 
 
 def sample_coordinates(n: int = 101) -> np.ndarray:
@@ -35,9 +40,16 @@ def sample_coordinates(n: int = 101) -> np.ndarray:
     return np.unique(np.round(np.concatenate([np.linspace(0.0, 1.0, n), t.y, t.x]), 12))
 
 
-def centreline_profiles(arrays: Mapping[str, Any], *, h: float, kernel: str = "quintic",
-                        L: float = 1.0, U: float = 1.0, s: Any = None,
-                        names: Any = None) -> dict[str, Any]:
+def centreline_profiles(
+    arrays: Mapping[str, Any],
+    *,
+    h: float,
+    kernel: str = "quintic",
+    L: float = 1.0,
+    U: float = 1.0,
+    s: Any = None,
+    names: Any = None,
+) -> dict[str, Any]:
     """u(L/2, y) and v(x, L/2) from particle arrays (``scene.arrays()`` or a snapshot's
     ``"arrays"``) at the fractions ``s`` of L (default :func:`sample_coordinates`).
 
@@ -62,14 +74,16 @@ def _snapshot_profile(path: os.PathLike, s: Any, names: Any) -> tuple[float, dic
     for key in ("h", "kernel", "L", "U"):
         if key not in P:
             raise ValueError(f"{path}: snapshot params lack {key!r} (not a cavity run?)")
-    prof = centreline_profiles(snap["arrays"], h=P["h"], kernel=P["kernel"], L=P["L"], U=P["U"],
-                               s=s, names=names)
+    prof = centreline_profiles(
+        snap["arrays"], h=P["h"], kernel=P["kernel"], L=P["L"], U=P["U"], s=s, names=names
+    )
     prof["Re"] = P.get("Re")
     return float(snap["t"]), prof
 
 
-def average_profiles(run_dir: str | os.PathLike, last: int = 5, *, s: Any = None,
-                     names: Any = None) -> dict[str, Any]:
+def average_profiles(
+    run_dir: str | os.PathLike, last: int = 5, *, s: Any = None, names: Any = None
+) -> dict[str, Any]:
     """Mean centreline profiles over the last ``last`` snapshots of a run directory.
 
     Use it once the flow is steady: ``spread`` in the result (max change of u or v across the
@@ -87,13 +101,18 @@ def average_profiles(run_dir: str | os.PathLike, last: int = 5, *, s: Any = None
     v = np.array([p["v"] for _, p in profs])
     out = dict(profs[-1][1])
     U = out["U"]
-    out.update(u=u.mean(axis=0), v=v.mean(axis=0), t=np.array(times),
-               spread=float(max(np.ptp(u, axis=0).max(), np.ptp(v, axis=0).max()) / U))
+    out.update(
+        u=u.mean(axis=0),
+        v=v.mean(axis=0),
+        t=np.array(times),
+        spread=float(max(np.ptp(u, axis=0).max(), np.ptp(v, axis=0).max()) / U),
+    )
     return out
 
 
-def ghia_errors(profile: Mapping[str, Any], re: float, *, interior: bool = True,
-                skip_suspect: bool = True) -> dict[str, Any]:
+def ghia_errors(
+    profile: Mapping[str, Any], re: float, *, interior: bool = True, skip_suspect: bool = True
+) -> dict[str, Any]:
     """Errors of a centreline profile against Ghia et al. (1982) at Reynolds number ``re``.
 
     The profile is read at Ghia's tabulated coordinates (linear interpolation along the line;
@@ -134,8 +153,15 @@ def ghia_errors(profile: Mapping[str, Any], re: float, *, interior: bool = True,
     return out
 
 
-def plot_centrelines(profile: Mapping[str, Any], path: str | os.PathLike, re: float | None = None,
-                     *, title: str | None = None, label: str = "SPH", dpi: int = 120) -> str:
+def plot_centrelines(
+    profile: Mapping[str, Any],
+    path: str | os.PathLike,
+    re: float | None = None,
+    *,
+    title: str | None = None,
+    label: str = "SPH",
+    dpi: int = 120,
+) -> str:
     """Write a PNG of u(L/2, y) and v(x, L/2) with Ghia's points (when ``re`` is tabulated).
 
     Uses the Agg canvas directly, so it never touches pyplot's global state or backend.

@@ -22,9 +22,18 @@ from ..neighbors import find_pairs
 __all__ = ["interpolate", "interpolate_arrays"]
 
 
-def interpolate(points: Any, sources: Any, values: Any, *, h: float, kernel: str = "quintic",
-                volumes: Any = None, lo: Any = None, hi: Any = None, periodic: Any = None
-                ) -> np.ndarray:
+def interpolate(
+    points: Any,
+    sources: Any,
+    values: Any,
+    *,
+    h: float,
+    kernel: str = "quintic",
+    volumes: Any = None,
+    lo: Any = None,
+    hi: Any = None,
+    periodic: Any = None,
+) -> np.ndarray:
     """Interpolate source values onto points.
 
     Parameters
@@ -79,16 +88,25 @@ def interpolate(points: Any, sources: Any, values: Any, *, h: float, kernel: str
     # a query exactly on a source is a pair too (distance 0 < radius): W(0) is counted
     den = np.bincount(dst, weights=w, minlength=len(q))
     vv = vals.reshape(ns, -1)
-    num = np.stack([np.bincount(dst, weights=w * vv[src, c], minlength=len(q))
-                    for c in range(vv.shape[1])], axis=1)
+    num = np.stack(
+        [np.bincount(dst, weights=w * vv[src, c], minlength=len(q)) for c in range(vv.shape[1])],
+        axis=1,
+    )
     with np.errstate(invalid="ignore", divide="ignore"):
         res = np.where(den[:, None] > 0, num / den[:, None], np.nan)
     return res.reshape(out_shape)
 
 
-def interpolate_arrays(arrays: Mapping[str, Any], points: Any, props: Iterable[str] = ("u", "v"),
-                       *, h: float, kernel: str = "quintic", names: Iterable[str] | None = None,
-                       **box: Any) -> dict[str, np.ndarray]:
+def interpolate_arrays(
+    arrays: Mapping[str, Any],
+    points: Any,
+    props: Iterable[str] = ("u", "v"),
+    *,
+    h: float,
+    kernel: str = "quintic",
+    names: Iterable[str] | None = None,
+    **box: Any,
+) -> dict[str, np.ndarray]:
     """Interpolate properties of several particle arrays (together) onto points.
 
     ``arrays`` maps names to particle arrays: :class:`~edacsph.ParticleArray` objects
@@ -123,8 +141,15 @@ def interpolate_arrays(arrays: Mapping[str, Any], points: Any, props: Iterable[s
             vols.append(np.ones(n))
     if not xs:
         return {p: np.full(len(q), np.nan) for p in props}
-    res = interpolate(q, np.concatenate(xs), np.concatenate(vs), h=h, kernel=kernel,
-                      volumes=np.concatenate(vols), **box)
+    res = interpolate(
+        q,
+        np.concatenate(xs),
+        np.concatenate(vs),
+        h=h,
+        kernel=kernel,
+        volumes=np.concatenate(vols),
+        **box,
+    )
     return {p: res[:, c] for c, p in enumerate(props)}
 
 

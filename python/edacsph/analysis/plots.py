@@ -38,13 +38,15 @@ def field_values(snap: dict[str, Any], quantity: str) -> np.ndarray:
 
         return vorticity(snap)
     if quantity not in f:
-        raise ValueError(f"unknown quantity {quantity!r}: use p, speed, vorticity or one of "
-                         f"{sorted(f)}")
+        raise ValueError(
+            f"unknown quantity {quantity!r}: use p, speed, vorticity or one of {sorted(f)}"
+        )
     return np.asarray(f[quantity])
 
 
-def plot_field(snap_or_path: Any, path: str | os.PathLike, quantity: str = "p",
-               show_walls: bool = True) -> Path:
+def plot_field(
+    snap_or_path: Any, path: str | os.PathLike, quantity: str = "p", show_walls: bool = True
+) -> Path:
     """Scatter the fluid particles of one snapshot coloured by ``quantity``; walls in grey."""
     snap = read_snapshot(snap_or_path) if not isinstance(snap_or_path, dict) else snap_or_path
     f = snap["arrays"]["fluid"]
@@ -85,8 +87,9 @@ def _taylor_green(files: list[Path], out: Path) -> Path:
     snaps = _series(files)
     P = snaps[0]["params"]
     t = np.array([s["t"] for s in snaps])
-    umax = np.array([np.hypot(s["arrays"]["fluid"]["u"], s["arrays"]["fluid"]["v"]).max()
-                     for s in snaps])
+    umax = np.array(
+        [np.hypot(s["arrays"]["fluid"]["u"], s["arrays"]["fluid"]["v"]).max() for s in snaps]
+    )
     tt = np.linspace(0, t.max(), 200)
     fig = _figure()
     ax = fig.add_subplot(111)
@@ -106,7 +109,11 @@ def _channel(files: list[Path], out: Path) -> Path:
     snaps = _series(files)
     case = snaps[0]["case"]
     P = snaps[0]["params"]
-    pick = snaps if len(snaps) <= 6 else [snaps[i] for i in np.linspace(0, len(snaps) - 1, 6).astype(int)]
+    pick = (
+        snaps
+        if len(snaps) <= 6
+        else [snaps[i] for i in np.linspace(0, len(snaps) - 1, 6).astype(int)]
+    )
     fig = _figure()
     ax = fig.add_subplot(111)
     y = np.linspace(0, P["L"], 200)
@@ -156,11 +163,18 @@ def _dam_break(files: list[Path], out: Path) -> Path:
     return out
 
 
-_COMPARISONS = {"taylor_green": _taylor_green, "poiseuille": _channel, "couette": _channel,
-                "cavity": _cavity, "dam_break": _dam_break}
+_COMPARISONS = {
+    "taylor_green": _taylor_green,
+    "poiseuille": _channel,
+    "couette": _channel,
+    "cavity": _cavity,
+    "dam_break": _dam_break,
+}
 
 
-def plot_run(run_dir: str | os.PathLike, quantities: tuple[str, ...] = ("p", "speed")) -> list[Path]:
+def plot_run(
+    run_dir: str | os.PathLike, quantities: tuple[str, ...] = ("p", "speed")
+) -> list[Path]:
     """All figures of a run directory, written into it: the last snapshot coloured by each
     quantity, the dam break also near t = 0.6, and the case's comparison. Returns the paths."""
     d = Path(run_dir)
@@ -179,8 +193,12 @@ def plot_run(run_dir: str | os.PathLike, quantities: tuple[str, ...] = ("p", "sp
     return written
 
 
-def animate_run(run_dir: str | os.PathLike, quantity: str = "p", out: str | os.PathLike | None = None,
-                fps: int = 10) -> Path:
+def animate_run(
+    run_dir: str | os.PathLike,
+    quantity: str = "p",
+    out: str | os.PathLike | None = None,
+    fps: int = 10,
+) -> Path:
     """An animation of the fluid coloured by ``quantity`` over all snapshots: mp4 where ffmpeg
     exists, else an animated gif (Pillow, which matplotlib brings)."""
     import shutil
@@ -192,7 +210,11 @@ def animate_run(run_dir: str | os.PathLike, quantity: str = "p", out: str | os.P
     if not files:
         raise ValueError(f"{d}: no snapshots found")
     use_mp4 = shutil.which("ffmpeg") is not None
-    out = Path(out) if out else d / f"{read_snapshot(files[0])['case']}_{quantity}.{'mp4' if use_mp4 else 'gif'}"
+    out = (
+        Path(out)
+        if out
+        else d / f"{read_snapshot(files[0])['case']}_{quantity}.{'mp4' if use_mp4 else 'gif'}"
+    )
     first = read_snapshot(files[0])
     vals = [field_values(read_snapshot(p), quantity) for p in files]
     lo = min(float(v.min()) for v in vals)
@@ -200,8 +222,9 @@ def animate_run(run_dir: str | os.PathLike, quantity: str = "p", out: str | os.P
     fig = _figure(6.4, 5.0)
     ax = fig.add_subplot(111)
     f0 = first["arrays"]["fluid"]
-    sc = ax.scatter(f0["x"], f0["y"], c=vals[0], s=4, cmap="viridis", vmin=lo, vmax=hi,
-                    linewidths=0)
+    sc = ax.scatter(
+        f0["x"], f0["y"], c=vals[0], s=4, cmap="viridis", vmin=lo, vmax=hi, linewidths=0
+    )
     fig.colorbar(sc, ax=ax, label=quantity)
     ax.set_aspect("equal")
     box = first.get("lo"), first.get("hi")

@@ -9,8 +9,15 @@ from ..particles import ParticleArray
 from ..scene import Scene, lattice
 
 
-def make_channel(case: str, nx: int, layers: int, rho0: float, strip: float, L: float = 1.0,
-                 top_speed: float = 0.0) -> tuple[Scene, float]:
+def make_channel(
+    case: str,
+    nx: int,
+    layers: int,
+    rho0: float,
+    strip: float,
+    L: float = 1.0,
+    top_speed: float = 0.0,
+) -> tuple[Scene, float]:
     """Fluid on a lattice of nx particles across the gap, ``layers`` rows of wall particles beyond
     each plate; the strip is at least ``strip`` long and wide enough for the kernel (4 radii).
 
@@ -32,8 +39,17 @@ def make_channel(case: str, nx: int, layers: int, rho0: float, strip: float, L: 
     fluid = ParticleArray("fluid", dim=2, x=fluid_pts[:, 0], y=fluid_pts[:, 1], m=m, rho=rho0)
     wall = ParticleArray("wall", dim=2, x=wall_pts[:, 0], y=wall_pts[:, 1], m=m, rho=rho0)
     wall.u = np.where(wall.y > L, top_speed, 0.0)
-    scene = Scene(case, 2, [0.0, -layers * dx], [lx, L + layers * dx], [True, False], dx, fluid,
-                  wall, dict(rho0=rho0, nu=1.0, U=1.0))
+    scene = Scene(
+        case,
+        2,
+        [0.0, -layers * dx],
+        [lx, L + layers * dx],
+        [True, False],
+        dx,
+        fluid,
+        wall,
+        dict(rho0=rho0, nu=1.0, U=1.0),
+    )
     return scene, dx
 
 

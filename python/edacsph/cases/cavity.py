@@ -27,8 +27,14 @@ DEFAULT_SCHEME = "edac-tv"
 DEFAULTS = dict(nx=50, re=100.0, U=1.0, L=1.0, rho0=1.0, tf=10.0)
 
 
-def make(nx: int = 50, re: float = 100.0, U: float = 1.0, L: float = 1.0, rho0: float = 1.0,
-         layers: int = 3) -> Scene:
+def make(
+    nx: int = 50,
+    re: float = 100.0,
+    U: float = 1.0,
+    L: float = 1.0,
+    rho0: float = 1.0,
+    layers: int = 3,
+) -> Scene:
     """nx: fluid particles along each side (dx = L/nx); layers: wall rows beyond every side
     (3 cover the quintic kernel at h = dx; the reference implementation uses 5)."""
     if not isinstance(nx, (int, np.integer)) or isinstance(nx, bool) or nx < 4:
@@ -50,10 +56,18 @@ def make(nx: int = 50, re: float = 100.0, U: float = 1.0, L: float = 1.0, rho0: 
     fluid.add_property("p", 0.0)
     wall = ParticleArray("wall", dim=2, x=wp[:, 0], y=wp[:, 1], m=m, rho=rho0)
     wall.u = np.where(wall.y > L, U, 0.0)
-    params = dict(rho0=rho0, nu=U * L / re, U=U, L=L, dx=dx, Re=re, g=[0.0, 0.0],
-                  layers=layers, free_surface=False)
-    return Scene(NAME, 2, [-ext, -ext], [L + ext, L + ext], [False, False], dx, fluid, wall,
-                 params)
+    params = dict(
+        rho0=rho0,
+        nu=U * L / re,
+        U=U,
+        L=L,
+        dx=dx,
+        Re=re,
+        g=[0.0, 0.0],
+        layers=layers,
+        free_surface=False,
+    )
+    return Scene(NAME, 2, [-ext, -ext], [L + ext, L + ext], [False, False], dx, fluid, wall, params)
 
 
 def reference(re: float = 100.0) -> GhiaTable:
@@ -65,8 +79,9 @@ def has_reference(re: float) -> bool:
     return float(re) in GHIA_RE
 
 
-def errors(scene: Scene, t: float, h: float | None = None, kernel: str = "quintic"
-           ) -> dict[str, Any]:
+def errors(
+    scene: Scene, t: float, h: float | None = None, kernel: str = "quintic"
+) -> dict[str, Any]:
     """Centreline errors of the current state against Ghia et al. at the scene's Re.
 
     Instantaneous (no time average; ``t`` is only for the case contract): SPH-interpolates u and v
@@ -77,6 +92,7 @@ def errors(scene: Scene, t: float, h: float | None = None, kernel: str = "quinti
     from ..analysis.cavity import centreline_profiles, ghia_errors
 
     P = scene.params
-    prof = centreline_profiles(scene.arrays(), h=scene.dx if h is None else h, kernel=kernel,
-                               L=P["L"], U=P["U"])
+    prof = centreline_profiles(
+        scene.arrays(), h=scene.dx if h is None else h, kernel=kernel, L=P["L"], U=P["U"]
+    )
     return ghia_errors(prof, P["Re"])

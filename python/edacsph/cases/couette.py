@@ -18,8 +18,15 @@ DEFAULT_SCHEME = "edac"
 DEFAULTS = dict(nx=20, re=0.0125, nu=0.01, L=1.0, rho0=1.0, tf=100.0, strip=0.4)
 
 
-def make(nx: int = 20, re: float = 0.0125, nu: float = 0.01, L: float = 1.0, rho0: float = 1.0,
-         strip: float = 0.4, layers: int = 3) -> Scene:
+def make(
+    nx: int = 20,
+    re: float = 0.0125,
+    nu: float = 0.01,
+    L: float = 1.0,
+    rho0: float = 1.0,
+    strip: float = 0.4,
+    layers: int = 3,
+) -> Scene:
     """nx: particles across the plate spacing; layers: wall rows (enough for the kernel support)."""
     for name, v in (("re", re), ("nu", nu), ("L", L), ("rho0", rho0), ("strip", strip)):
         if not (np.isfinite(v) and v > 0):
@@ -38,8 +45,13 @@ def exact(y, t, U=1.25e-4, nu=0.01, L=1.0, terms=2000):
     if t == np.inf:
         return u
     n = np.arange(1, terms + 1)[:, None]
-    series = 2 * U / (n * np.pi) * (-1.0) ** n * np.sin(n * np.pi * y[None, :] / L) * np.exp(
-        -nu * n**2 * np.pi**2 * t / L**2
+    series = (
+        2
+        * U
+        / (n * np.pi)
+        * (-1.0) ** n
+        * np.sin(n * np.pi * y[None, :] / L)
+        * np.exp(-nu * n**2 * np.pi**2 * t / L**2)
     )
     return u + series.sum(axis=0)
 

@@ -29,8 +29,16 @@ SCHEME_OPTIONS = {
 }
 
 
-def make(nx: int = 30, W: float = 1.0, H: float = 2.0, tank: float = 4.0, g: float = 9.81,
-         rho0: float = 1000.0, layers: int = 4, headroom: float = 4.0) -> Scene:
+def make(
+    nx: int = 30,
+    W: float = 1.0,
+    H: float = 2.0,
+    tank: float = 4.0,
+    g: float = 9.81,
+    rho0: float = 1000.0,
+    layers: int = 4,
+    headroom: float = 4.0,
+) -> Scene:
     """nx: particles across the column width W. The domain extends ``headroom`` above the tank
     so that splashes stay inside it."""
     if not isinstance(nx, (int, np.integer)) or nx < 4:
@@ -51,10 +59,12 @@ def make(nx: int = 30, W: float = 1.0, H: float = 2.0, tank: float = 4.0, g: flo
     wall = ParticleArray("wall", x=w[:, 0], y=w[:, 1], m=m, rho=rho0)
     U = float(np.sqrt(2 * g * H))
     t = layers * dx
-    params = dict(rho0=rho0, nu=0.0, U=U, g=[0.0, -g], W=W, H=H, tank=tank, gravity=g,
-                  free_surface=True)
-    return Scene(NAME, 2, [-t, -t], [tank + t, tank + headroom], [False, False], dx, fluid, wall,
-                 params)
+    params = dict(
+        rho0=rho0, nu=0.0, U=U, g=[0.0, -g], W=W, H=H, tank=tank, gravity=g, free_surface=True
+    )
+    return Scene(
+        NAME, 2, [-t, -t], [tank + t, tank + headroom], [False, False], dx, fluid, wall, params
+    )
 
 
 def front(scene: Scene) -> float:
@@ -69,8 +79,10 @@ def nondim_time(scene: Scene, t: float) -> float:
 def reference(series: str = "koshizuka_oka") -> np.ndarray:
     """Experimental surge-front data as an array of (T, Z) rows: ``koshizuka_oka`` (Koshizuka &
     Oka 1996) or ``martin_moyce`` (Martin & Moyce 1952, the a = 2.25 in series)."""
-    name = {"koshizuka_oka": "dambreak_front_koshizuka_oka.csv",
-            "martin_moyce": "dambreak_front_martin_moyce.csv"}.get(series)
+    name = {
+        "koshizuka_oka": "dambreak_front_koshizuka_oka.csv",
+        "martin_moyce": "dambreak_front_martin_moyce.csv",
+    }.get(series)
     if name is None:
         raise ValueError(f"unknown series {series!r}; choose koshizuka_oka or martin_moyce")
     rows = []

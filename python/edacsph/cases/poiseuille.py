@@ -19,8 +19,15 @@ DEFAULT_SCHEME = "edac"
 DEFAULTS = dict(nx=20, re=0.0125, nu=0.01, L=1.0, rho0=1.0, tf=100.0, strip=0.4)
 
 
-def make(nx: int = 20, re: float = 0.0125, nu: float = 0.01, L: float = 1.0, rho0: float = 1.0,
-         strip: float = 0.4, layers: int = 3) -> Scene:
+def make(
+    nx: int = 20,
+    re: float = 0.0125,
+    nu: float = 0.01,
+    L: float = 1.0,
+    rho0: float = 1.0,
+    strip: float = 0.4,
+    layers: int = 3,
+) -> Scene:
     """nx: particles across the plate spacing; layers: wall rows (enough for the kernel support)."""
     for name, v in (("re", re), ("nu", nu), ("L", L), ("rho0", rho0), ("strip", strip)):
         if not (np.isfinite(v) and v > 0):

@@ -17,8 +17,16 @@ DEFAULT_SCHEME = "edac-tv"
 DEFAULTS = dict(nx=50, re=100.0, U=1.0, L=1.0, rho0=1.0, tf=2.0, perturb=0.0, seed=1)
 
 
-def make(nx: int = 50, re: float = 100.0, U: float = 1.0, L: float = 1.0, rho0: float = 1.0,
-         perturb: float = 0.0, seed: int = 1, layers: int = 0) -> Scene:
+def make(
+    nx: int = 50,
+    re: float = 100.0,
+    U: float = 1.0,
+    L: float = 1.0,
+    rho0: float = 1.0,
+    perturb: float = 0.0,
+    seed: int = 1,
+    layers: int = 0,
+) -> Scene:
     """Particles on a cell-centred lattice of nx x nx, velocity and pressure from the exact solution.
 
     perturb: shift each coordinate by perturb * dx * uniform(-1, 1) (seeded), to break the lattice.

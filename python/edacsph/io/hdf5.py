@@ -24,10 +24,21 @@ def snapshot_name(case: str, step: int) -> str:
     return f"{case}_{step:06d}.h5"
 
 
-def write_snapshot(path: str | os.PathLike, *, t: float, step: int, dim: int, scheme: str,
-                   case: str, params: dict[str, Any], arrays: dict[str, Any],
-                   extra_attrs: dict[str, Any] | None = None, fields: Any = None,
-                   float32: bool = False, restartable: bool | None = None) -> Path:
+def write_snapshot(
+    path: str | os.PathLike,
+    *,
+    t: float,
+    step: int,
+    dim: int,
+    scheme: str,
+    case: str,
+    params: dict[str, Any],
+    arrays: dict[str, Any],
+    extra_attrs: dict[str, Any] | None = None,
+    fields: Any = None,
+    float32: bool = False,
+    restartable: bool | None = None,
+) -> Path:
     """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
     rename): a reader never sees a partial file under the final name.
 
@@ -55,14 +66,21 @@ def write_snapshot(path: str | os.PathLike, *, t: float, step: int, dim: int, sc
             for name, pa in arrays.items():
                 g = f.create_group(name)
                 want = fields.get(name) if isinstance(fields, dict) else fields
-                keep = pa.properties if want is None else [
-                    p for p in pa.properties if p in want or p in ("x", "y", "z")]
+                keep = (
+                    pa.properties
+                    if want is None
+                    else [p for p in pa.properties if p in want or p in ("x", "y", "z")]
+                )
                 for prop in keep:
                     data = np.asarray(pa[prop], dtype=dtype)
                     # Lossless gzip keeps snapshots restartable bit for bit; byte shuffling was
                     # measured to compress SPH fields worse, so it is off.
-                    g.create_dataset(prop, data=data, compression="gzip" if len(data) else None,
-                                     compression_opts=4 if len(data) else None)
+                    g.create_dataset(
+                        prop,
+                        data=data,
+                        compression="gzip" if len(data) else None,
+                        compression_opts=4 if len(data) else None,
+                    )
         os.replace(tmp, path)
     finally:
         if tmp.exists():

@@ -19,8 +19,10 @@ _POS = ("x", "y", "z")
 
 
 def _item(fname: str, path: str, n: int, dtype: str, prec: int) -> str:
-    return (f'<DataItem Dimensions="{n}" NumberType="{dtype}" Precision="{prec}" Format="HDF">'
-            f"{fname}:{path}</DataItem>")
+    return (
+        f'<DataItem Dimensions="{n}" NumberType="{dtype}" Precision="{prec}" Format="HDF">'
+        f"{fname}:{path}</DataItem>"
+    )
 
 
 def write_xdmf(run_dir: str | os.PathLike, name: str | None = None) -> Path:
@@ -44,14 +46,17 @@ def write_xdmf(run_dir: str | os.PathLike, name: str | None = None) -> Path:
                     continue
                 n = g["x"].shape[0]
                 prec = g["x"].dtype.itemsize
-                coords = "".join(_item(p.name, f"/{arr}/{a}", n, "Float", g[a].dtype.itemsize)
-                                 for a in _POS[:dim])
+                coords = "".join(
+                    _item(p.name, f"/{arr}/{a}", n, "Float", g[a].dtype.itemsize)
+                    for a in _POS[:dim]
+                )
                 geom_type = "XY" if dim == 2 else "XYZ"
                 join = "JOIN(" + ", ".join(f"${k}" for k in range(dim)) + ")"
                 attrs = "".join(
                     f'<Attribute Name={quoteattr(k)} AttributeType="Scalar" Center="Node">'
-                    f'{_item(p.name, f"/{arr}/{k}", n, "Float", ds.dtype.itemsize)}</Attribute>'
-                    for k, ds in g.items() if k not in _POS[:dim] and ds.ndim == 1
+                    f"{_item(p.name, f'/{arr}/{k}', n, 'Float', ds.dtype.itemsize)}</Attribute>"
+                    for k, ds in g.items()
+                    if k not in _POS[:dim] and ds.ndim == 1
                 )
                 grids.append(
                     f'<Grid Name={quoteattr(arr)} GridType="Uniform">'
@@ -61,12 +66,17 @@ def write_xdmf(run_dir: str | os.PathLike, name: str | None = None) -> Path:
                     f'NumberType="Float" Precision="{prec}">{coords}</DataItem></Geometry>'
                     f"{attrs}</Grid>"
                 )
-        out.append(f'<Grid Name="step_{step:06d}" GridType="Collection" CollectionType="Spatial">'
-                   f'<Time Value="{t!r}"/>{"".join(grids)}</Grid>')
-    xml = ('<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n'
-           '<Xdmf Version="2.0"><Domain>'
-           f'<Grid Name={quoteattr(case or "run")} GridType="Collection" CollectionType="Temporal">'
-           + "\n".join(out) + "</Grid></Domain></Xdmf>\n")
+        out.append(
+            f'<Grid Name="step_{step:06d}" GridType="Collection" CollectionType="Spatial">'
+            f'<Time Value="{t!r}"/>{"".join(grids)}</Grid>'
+        )
+    xml = (
+        '<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n'
+        '<Xdmf Version="2.0"><Domain>'
+        f'<Grid Name={quoteattr(case or "run")} GridType="Collection" CollectionType="Temporal">'
+        + "\n".join(out)
+        + "</Grid></Domain></Xdmf>\n"
+    )
     path = d / f"{name or case}.xmf"
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     tmp.write_text(xml)

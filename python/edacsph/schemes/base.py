@@ -19,8 +19,6 @@ class Scheme(ABC):
     """
 
     name: str = ""
-    #: integer-like options that a user may pass by name, with their defaults
-    options: dict[str, Any] = {}
 
     def __new__(cls, *args: Any, **kwargs: Any) -> Scheme:
         # Record the constructor arguments (defaults included): snapshots store them so that a
@@ -38,8 +36,14 @@ class Scheme(ABC):
         """The constructor arguments this scheme was built with (defaults included)."""
         return dict(self._options)
 
-    def __init__(self, kernel: str = "quintic", hdx: float = 1.0, c0: float | None = None,
-                 c0_factor: float = 10.0, eta: float = 0.01) -> None:
+    def __init__(
+        self,
+        kernel: str = "quintic",
+        hdx: float = 1.0,
+        c0: float | None = None,
+        c0_factor: float = 10.0,
+        eta: float = 0.01,
+    ) -> None:
         self.kernel = Kernel(kernel, 2)
         if not (math.isfinite(hdx) and hdx > 0):
             raise ValueError(f"hdx (h/dx) must be a positive number, got {hdx!r}")
@@ -73,9 +77,19 @@ class Scheme(ABC):
         P = scene.params
         h = self.hdx * scene.dx
         c0 = self.c0_user if self.c0_user is not None else self.c0_factor * P["U"]
-        self.p = dict(h=h, dx=scene.dx, c0=c0, rho0=P["rho0"], nu=P["nu"], g=list(P["g"]),
-                      kernel=self.kernel.name, hdx=self.hdx, eta=self.eta,
-                      eta2=self.eta * h * h, scheme_options=self.options())
+        self.p = dict(
+            h=h,
+            dx=scene.dx,
+            c0=c0,
+            rho0=P["rho0"],
+            nu=P["nu"],
+            g=list(P["g"]),
+            kernel=self.kernel.name,
+            hdx=self.hdx,
+            eta=self.eta,
+            eta2=self.eta * h * h,
+            scheme_options=self.options(),
+        )
         return self.p
 
     def stable_dt(self, scene: Any) -> float:

@@ -29,9 +29,17 @@ class EDAC(Scheme):
     name = "edac"
     restart_fluid = ("ap",)
 
-    def __init__(self, form: str = "journal", alpha: float = 0.5, kernel: str = "quintic",
-                 hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0,
-                 clamp_wall_pressure: bool = False, eta: float = 0.01) -> None:
+    def __init__(
+        self,
+        form: str = "journal",
+        alpha: float = 0.5,
+        kernel: str = "quintic",
+        hdx: float = 1.0,
+        c0: float | None = None,
+        c0_factor: float = 10.0,
+        clamp_wall_pressure: bool = False,
+        eta: float = 0.01,
+    ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
         if form not in FORMS:
             raise ValueError(f"unknown EDAC form {form!r}; choose one of {', '.join(FORMS)}")
@@ -59,8 +67,12 @@ class EDAC(Scheme):
 
     def configure(self, scene: Any) -> dict[str, Any]:
         p = super().configure(scene)
-        p.update(form=self.form, alpha=self.alpha, clamp_wall_pressure=self.clamp,
-                 nu_edac=self.alpha * p["h"] * p["c0"] / 8.0)
+        p.update(
+            form=self.form,
+            alpha=self.alpha,
+            clamp_wall_pressure=self.clamp,
+            nu_edac=self.alpha * p["h"] * p["c0"] / 8.0,
+        )
         return p
 
     def evaluate(self, system: Any, t: float) -> None:
@@ -92,11 +104,20 @@ class EDACTV(EDAC):
     name = "edac-tv"
     restart_fluid = ("ap", "a@hat*")
 
-    def __init__(self, pb_factor: float = 1.0, alpha: float = 0.5, kernel: str = "quintic",
-                 hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0,
-                 eta: float = 0.01, allow_free_surface: bool = False) -> None:
-        super().__init__(form="journal", alpha=alpha, kernel=kernel, hdx=hdx, c0=c0,
-                         c0_factor=c0_factor, eta=eta)
+    def __init__(
+        self,
+        pb_factor: float = 1.0,
+        alpha: float = 0.5,
+        kernel: str = "quintic",
+        hdx: float = 1.0,
+        c0: float | None = None,
+        c0_factor: float = 10.0,
+        eta: float = 0.01,
+        allow_free_surface: bool = False,
+    ) -> None:
+        super().__init__(
+            form="journal", alpha=alpha, kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta
+        )
         self.allow_free_surface = bool(allow_free_surface)
         if not (math.isfinite(pb_factor) and pb_factor >= 0):
             raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")

@@ -54,10 +54,17 @@ class TVF(Scheme):
 
     name = "tvf"
 
-    def __init__(self, pb_factor: float = 1.0, kernel: str = "quintic", hdx: float = 1.0,
-                 c0: float | None = None, c0_factor: float = 10.0,
-                 recompute_wall_sigma: bool = False, allow_free_surface: bool = False,
-                 eta: float = 0.01) -> None:
+    def __init__(
+        self,
+        pb_factor: float = 1.0,
+        kernel: str = "quintic",
+        hdx: float = 1.0,
+        c0: float | None = None,
+        c0_factor: float = 10.0,
+        recompute_wall_sigma: bool = False,
+        allow_free_surface: bool = False,
+        eta: float = 0.01,
+    ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
         self.allow_free_surface = bool(allow_free_surface)
         self.recompute_wall_sigma = bool(recompute_wall_sigma)
@@ -85,8 +92,12 @@ class TVF(Scheme):
     def configure(self, scene: Any) -> dict[str, Any]:
         p = super().configure(scene)
         p0 = p["rho0"] * p["c0"] ** 2
-        p.update(p0=p0, pb=self.pb_factor * p0, pb_factor=self.pb_factor,
-                 recompute_wall_sigma=self.recompute_wall_sigma)
+        p.update(
+            p0=p0,
+            pb=self.pb_factor * p0,
+            pb_factor=self.pb_factor,
+            recompute_wall_sigma=self.recompute_wall_sigma,
+        )
         return p
 
     def init_state(self, scene: Any) -> None:

@@ -73,11 +73,22 @@ class WCSPH(Scheme):
 
     name = "wcsph"
 
-    def __init__(self, alpha: float = 0.1, beta: float = 0.0, gamma: float = 7.0,
-                 viscosity: bool = True, tensile_correction: bool = False, delta: float = 0.0,
-                 xsph: float = 0.0, rho_from_p: bool = False,
-                 clamp_wall_pressure: bool = False, kernel: str = "quintic",
-                 hdx: float = 1.0, c0: float | None = None, c0_factor: float = 10.0) -> None:
+    def __init__(
+        self,
+        alpha: float = 0.1,
+        beta: float = 0.0,
+        gamma: float = 7.0,
+        viscosity: bool = True,
+        tensile_correction: bool = False,
+        delta: float = 0.0,
+        xsph: float = 0.0,
+        rho_from_p: bool = False,
+        clamp_wall_pressure: bool = False,
+        kernel: str = "quintic",
+        hdx: float = 1.0,
+        c0: float | None = None,
+        c0_factor: float = 10.0,
+    ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor)
         self.alpha = _finite("alpha (artificial viscosity)", alpha)
         self.beta = _finite("beta (artificial viscosity)", beta)
@@ -110,11 +121,19 @@ class WCSPH(Scheme):
     def configure(self, scene: Any) -> dict[str, Any]:
         p = super().configure(scene)
         self.dim = scene.dim
-        p.update(nu_scene=p["nu"], nu=p["nu"] if self.viscosity else 0.0, alpha=self.alpha,
-                 beta=self.beta, gamma=self.gamma, tensile_correction=self.tensile,
-                 delta=self.delta, xsph=self.xsph, rho_from_p=self.rho_from_p,
-                 clamp_wall_pressure=self.clamp,
-                 B=p["rho0"] * p["c0"] ** 2 / self.gamma)
+        p.update(
+            nu_scene=p["nu"],
+            nu=p["nu"] if self.viscosity else 0.0,
+            alpha=self.alpha,
+            beta=self.beta,
+            gamma=self.gamma,
+            tensile_correction=self.tensile,
+            delta=self.delta,
+            xsph=self.xsph,
+            rho_from_p=self.rho_from_p,
+            clamp_wall_pressure=self.clamp,
+            B=p["rho0"] * p["c0"] ** 2 / self.gamma,
+        )
         return p
 
     def _eos_args(self) -> tuple[float, float, float]:
@@ -143,8 +162,21 @@ class WCSPH(Scheme):
     def evaluate(self, system: Any, t: float) -> None:
         p = self.p
         fn = _core.wcsph_rates_2d if self.dim == 2 else _core.wcsph_rates_3d
-        fn(system, p["rho0"], p["c0"], self.gamma, self.alpha, self.beta, p["nu"], self.tensile,
-           p["dx"], self.delta, self.xsph, self.clamp, p["g"])
+        fn(
+            system,
+            p["rho0"],
+            p["c0"],
+            self.gamma,
+            self.alpha,
+            self.beta,
+            p["nu"],
+            self.tensile,
+            p["dx"],
+            self.delta,
+            self.xsph,
+            self.clamp,
+            p["g"],
+        )
 
     _SCALARS = [("rho", "arho", "rho0s")]
 
