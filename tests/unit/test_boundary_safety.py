@@ -14,7 +14,7 @@ def test_core_rejects_wrong_dtype_and_strides():
     with pytest.raises(TypeError):
         _core.find_pairs_2d(pts.astype(np.float32), *args)
     with pytest.raises(TypeError):
-        _core.find_pairs_2d(np.asfortranarray(np.random.random((10, 2))), *args)
+        _core.find_pairs_2d(np.asfortranarray(np.random.default_rng(4).random((10, 2))), *args)
     big = np.random.default_rng(1).random((20, 2))
     with pytest.raises(TypeError):
         _core.find_pairs_2d(big[::2], *args)  # strided view
