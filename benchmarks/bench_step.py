@@ -1,0 +1,116 @@
+"""Time steps of Taylor-Green with the edac-tv scheme: particle-steps per second against N and threads.
+
+Each (nx, threads) point builds the case (quintic kernel, h = dx, about 28 neighbours each), takes
+a few warm-up steps and then times ``--blocks`` blocks of steps; the median block gives the rate.
+The fluid is re-sorted by cell every 25 steps, as the simulation loop does. With ``--stages`` the
+stages of one step are also timed one by one (median over the timed steps).
+
+    python benchmarks/bench_step.py [--nx 50 100 200] [--threads 1 2] [--stages] [--json out.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+
+import numpy as np
+
+import edacsph
+from edacsph import cases
+
+
+def make_sim(nx: int) -> edacsph.Simulation:
+    scene = cases.get("taylor_green").make(nx=nx)
+    return edacsph.Simulation(scene, "edac-tv", tf=2.0)
+
+
+def steps_for(n: int, target: float) -> int:
+    """Steps per block so that a block handles about ``target`` particle-steps."""
+    return max(3, int(target / n))
+
+
+def time_steps(sim: edacsph.Simulation, nsteps: int, k0: int) -> float:
+    s, scheme, dt = sim.system, sim.scheme, sim.dt
+    t0 = time.perf_counter()
+    for k in range(k0, k0 + nsteps):
+        scheme.step(s, dt, k * dt, k % 25 == 0)
+    return time.perf_counter() - t0
+
+
+def time_stages(sim: edacsph.Simulation, nsteps: int) -> dict[str, float]:
+    """Median seconds per stage of the edac-tv step."""
+    s, p, dt = sim.system, sim.scheme.p, sim.dt
+    sc = sim.scheme._SCALARS
+    stages = {
+        "predict": lambda: s.pec_tv_step(dt, sc, True),
+        "neighbours": lambda: s.update_neighbors(False),
+        "number_density": lambda: s.number_density(True),
+        "wall_bc": lambda: s.wall_bc(p["g"], False),
+        "average_pressure": lambda: s.average_pressure(),
+        "tv_rates": lambda: s.tv_rates(p["c0"], p["nu"], p["nu_edac"], p["eta2"], p["pb"], True, True, p["g"]),
+        "correct": lambda: s.pec_tv_step(dt, sc, False),
+    }
+    times: dict[str, list[float]] = {k: [] for k in stages}
+    for _ in range(nsteps):
+        for name, fn in stages.items():
+            t0 = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t0)
+    return {k: float(np.median(v)) for k, v in times.items()}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--nx", type=int, nargs="+", default=[50, 100, 200])
+    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--blocks", type=int, default=7, help="timed blocks per point (median taken)")
+    ap.add_argument("--work", type=float, default=4e5, help="particle-steps per block")
+    ap.add_argument("--stages", action="store_true", help="also time each stage of a step")
+    ap.add_argument("--json", help="write the results here")
+    args = ap.parse_args()
+
+    rows = []
+    print(f"edacsph {edacsph.__version__}  openmp={edacsph.have_openmp()}  {platform.machine()}")
+    print("Taylor-Green, edac-tv, quintic, h = dx")
+    head = f"{'nx':>5} {'N':>8} {'threads':>7} {'steps/blk':>9} {'ms/step':>9} {'ns/p-step':>10} {'Mp-steps/s':>10}"
+    print(head)
+    for nx in args.nx:
+        sim = make_sim(nx)
+        n = len(sim.scene.fluid)
+        nsteps = steps_for(n, args.work)
+        k = 1
+        for threads in args.threads:
+            edacsph.set_threads(threads)
+            time_steps(sim, max(2, nsteps // 3), k)  # warm-up (threads, caches)
+            k += max(2, nsteps // 3)
+            blocks = []
+            for _ in range(args.blocks):
+                blocks.append(time_steps(sim, nsteps, k) / nsteps)
+                k += nsteps
+            t = float(np.median(blocks))
+            row = dict(nx=nx, n=n, threads=threads, steps_per_block=nsteps, seconds_per_step=t,
+                       ns_per_particle_step=1e9 * t / n, mparticle_steps_per_s=n / t / 1e6,
+                       block_seconds_per_step=blocks)
+            if args.stages:
+                row["stages_seconds"] = time_stages(sim, max(5, nsteps))
+            rows.append(row)
+            print(f"{nx:>5} {n:>8} {threads:>7} {nsteps:>9} {1e3 * t:>9.3f} {row['ns_per_particle_step']:>10.1f} "
+                  f"{row['mparticle_steps_per_s']:>10.3f}")
+            if args.stages:
+                st = row["stages_seconds"]
+                print("        stages (ms): " + "  ".join(f"{k2} {1e3 * v:.3f}" for k2, v in st.items()))
+    # Thread scaling at each N.
+    print(f"\n{'N':>8} " + " ".join(f"{'x' + str(t) + ' thr':>9}" for t in args.threads))
+    for nx in args.nx:
+        sel = {r["threads"]: r for r in rows if r["nx"] == nx}
+        base = sel[args.threads[0]]["seconds_per_step"]
+        print(f"{sel[args.threads[0]]['n']:>8} " + " ".join(f"{base / sel[t]['seconds_per_step']:>9.2f}" for t in args.threads))
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(dict(case="taylor_green", scheme="edac-tv", rows=rows), fh, indent=1)
+
+
+if __name__ == "__main__":
+    main()
