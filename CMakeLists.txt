@@ -9,7 +9,26 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(EDACSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(EDACSPH_NATIVE "Tune for the build machine (-march=native)" OFF)
+# Code generation. The core is built for the build machine (-march=native: AVX2/AVX-512 and FMA
+# where present) unless EDACSPH_NATIVE=OFF, e.g.
+#   pip install . -C cmake.define.EDACSPH_NATIVE=OFF                (portable x86-64 baseline)
+#   pip install . -C cmake.define.EDACSPH_ARCH=x86-64-v3            (any AVX2 machine)
+# A native build runs only on machines with the build machine's instruction set.
+#
+# Floating point: -ffp-contract is always given explicitly (EDACSPH_FP_CONTRACT, default "off"):
+# with "off" no multiply-add is fused, so every result is rounded exactly as the source is written,
+# whatever the instruction set: a native build gives bitwise the same numbers as a portable one.
+# "fast" lets the compiler fuse a*b+c into FMA instructions where it likes, which changes results
+# at the round-off level from one build (or machine) to another.
+# Either way results are deterministic from run to run and identical for any thread count: every
+# sum is formed in a fixed order per particle. There is no -ffast-math; the only other flags are
+# -fno-math-errno (sqrt need not set errno, so it can be vectorised) and -fno-trapping-math
+# (floating-point operations may be executed speculatively, so that branch-free selects
+# vectorise); neither changes any computed value.
+option(EDACSPH_NATIVE "Tune for the build machine (-march=native)" ON)
+set(EDACSPH_ARCH "" CACHE STRING "Target instruction set for -march= (overrides EDACSPH_NATIVE), e.g. x86-64-v3")
+set(EDACSPH_FP_CONTRACT "off" CACHE STRING "-ffp-contract= mode: off (no FMA fusion, default) or fast")
+set_property(CACHE EDACSPH_FP_CONTRACT PROPERTY STRINGS off fast)
 
 find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
@@ -39,10 +58,30 @@ file(GLOB EDACSPH_BINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bin
 python_add_library(_core MODULE ${EDACSPH_BINDINGS} WITH_SOABI)
 target_link_libraries(_core PRIVATE edacsph_core pybind11::headers)
 target_compile_options(_core PRIVATE $<$<CONFIG:Release>:-O3> -Wall -Wextra)
-target_compile_definitions(_core PRIVATE EIGEN_DONT_PARALLELIZE EIGEN_MPL2_ONLY)
-if(EDACSPH_NATIVE)
-  target_compile_options(_core PRIVATE -march=native)
+# EIGEN_DONT_VECTORIZE: Eigen's own SIMD code calls FMA intrinsics directly when the target has them,
+# which -ffp-contract cannot switch off; the core only uses tiny fixed-size vectors, which the
+# compiler vectorises itself where it pays.
+target_compile_definitions(_core PRIVATE EIGEN_DONT_PARALLELIZE EIGEN_MPL2_ONLY EIGEN_DONT_VECTORIZE)
+include(CheckCXXCompilerFlag)
+if(EDACSPH_ARCH)
+  set(EDACSPH_MARCH "-march=${EDACSPH_ARCH}")
+elseif(EDACSPH_NATIVE)
+  set(EDACSPH_MARCH "-march=native")
 endif()
+if(EDACSPH_MARCH)
+  string(MAKE_C_IDENTIFIER "EDACSPH_HAVE${EDACSPH_MARCH}" EDACSPH_MARCH_OK)
+  check_cxx_compiler_flag("${EDACSPH_MARCH}" ${EDACSPH_MARCH_OK})
+  if(${EDACSPH_MARCH_OK})
+    target_compile_options(_core PRIVATE ${EDACSPH_MARCH})
+  else()
+    message(WARNING "edacsph: the compiler does not accept ${EDACSPH_MARCH}; building for its default target")
+  endif()
+endif()
+if(NOT EDACSPH_FP_CONTRACT MATCHES "^(off|fast|on)$")
+  message(FATAL_ERROR "EDACSPH_FP_CONTRACT must be off, on or fast, not '${EDACSPH_FP_CONTRACT}'")
+endif()
+target_compile_options(_core PRIVATE -ffp-contract=${EDACSPH_FP_CONTRACT} -fno-math-errno -fno-trapping-math)
+message(STATUS "edacsph: ${EDACSPH_MARCH} -ffp-contract=${EDACSPH_FP_CONTRACT}")
 if(EDACSPH_SANITIZE)
   target_compile_options(_core PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -O1)
   target_link_options(_core PRIVATE -fsanitize=address,undefined)
