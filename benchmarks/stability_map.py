@@ -11,8 +11,10 @@ Indicators, all at the end of the run (or the last good step):
   min_dist       minimum distance between two fluid particles, over dx
   void_frac      fraction of fluid particles with fewer than half the neighbours of the lattice
                  (free-surface particles count too: compare with the initial value)
-  energy_drift   |KE / KE_expected - 1| for Taylor-Green (exact decay); KE growth factor max/initial
-                 elsewhere is given as ke_ratio
+  energy_drift   |KE / KE_expected - 1| for Taylor-Green (exact decay); ke_ratio: KE max/initial
+                 (cavity: final KE over that of the fluid moving at the lid speed)
+  flags          clumping (min_dist < 0.3), voids (void_frac grew by > 0.1), p noise (> 0.1),
+                 flow lost (energy_drift > 0.5)
 Writes OUT.csv, OUT.md and OUT.png.
 """
 
@@ -79,7 +81,10 @@ except edacsph.BlowUpError as exc:
     out.update(status="blow-up", detail=str(exc)[:160])
 P = scene.params; U = P["U"]; dx = scene.dx
 pts = np.column_stack([f.x, f.y])
-ok = np.isfinite(pts).all()
+ok = bool(np.isfinite(pts).all())
+for a in range(2):  # escaped particles (a blow-up) leave no geometry to measure
+    if not scene.periodic[a]:
+        ok = ok and bool(((pts[:, a] >= scene.lo[a]) & (pts[:, a] <= scene.hi[a])).all())
 if ok:
     i, j = find_pairs(pts, 2 * dx, scene.lo, scene.hi, scene.periodic)
     d = pts[i] - pts[j]
@@ -99,6 +104,12 @@ if case == "taylor_green" and ok:
     b = -8 * np.pi**2 * P["nu"] / P["L"] ** 2
     out["energy_drift"] = abs(ke() / (ke0 * np.exp(2 * b * sim.t)) - 1)
 out["t_end"] = sim.t; out["steps"] = sim.step_count
+flags = []
+if out.get("min_dist", 1.0) < 0.3: flags.append("clumping")
+if out.get("void_frac", 0.0) > out.get("void_frac0", 0.0) + 0.1: flags.append("voids")
+if out.get("p_noise", 0.0) > 0.1: flags.append("p noise")
+if out.get("energy_drift", 0.0) > 0.5: flags.append("flow lost")
+out["flags"] = ", ".join(flags)
 print(json.dumps(out))
 """
 
@@ -206,7 +217,7 @@ def _figure(rows, schemes, path):
                 (x - 0.5, y - 0.5), 1, 1, color=colour.get(r["status"], "white")
             )
         )
-        txt = r["status"]
+        txt = r["status"] + (f"\n{r['flags']}" if r.get("flags") else "")
         if "p_noise" in r:
             txt += f"\np noise {r['p_noise']:.2g}\nmin d {r.get('min_dist', float('nan')):.2f} dx"
         ax.text(x, y, txt, ha="center", va="center", fontsize=7)
