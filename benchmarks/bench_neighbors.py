@@ -12,9 +12,10 @@ import argparse
 import json
 import time
 
-import edacsph
 import numpy as np
 from scipy.spatial import cKDTree
+
+import edacsph
 
 
 def median_time(fn, repeat):

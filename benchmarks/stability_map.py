@@ -159,6 +159,7 @@ def main() -> None:
         "run",
         "scheme",
         "status",
+        "flags",
         "p_noise",
         "min_dist",
         "void_frac",
@@ -181,12 +182,14 @@ def main() -> None:
     lines = [
         f"Stability map (nx = {args.nx}; command: python benchmarks/stability_map.py --nx {args.nx})",
         "",
-        "| run | scheme | status | p noise | min dist/dx | void frac (initial) | energy drift | KE max/initial | t end | detail |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| run | scheme | status | flags | p noise | min dist/dx | void frac (initial) | energy drift "
+        "| KE max/initial (cavity: KE/KE_lid) | t end | detail |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['run']} | {r['scheme']} | {r['status']} | {fmt(r.get('p_noise'))} | "
+            f"| {r['run']} | {r['scheme']} | {r['status']} | {r.get('flags', '')} | "
+            f"{fmt(r.get('p_noise'))} | "
             f"{fmt(r.get('min_dist'))} | {fmt(r.get('void_frac'))} ({fmt(r.get('void_frac0'))}) | "
             f"{fmt(r.get('energy_drift'))} | {fmt(r.get('ke_ratio'))} | {fmt(r.get('t_end'))} | "
             f"{r.get('detail', '').replace('|', '/')} |"

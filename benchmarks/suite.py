@@ -413,6 +413,7 @@ def pysph_errors(spec: dict[str, Any], arrays: dict[str, Any], t: float) -> dict
     """The case's own errors() on a scene holding PySPH's final particles (params from edacsph's
     scene at the same nx, so that the reference solution is the same)."""
     import numpy as np
+
     from edacsph import cases
     from edacsph.particles import ParticleArray
     from edacsph.scene import Scene

@@ -5,8 +5,9 @@ an ODE (shared/refdata/analytic.md). EDAC handles the free surface.  python exam
 
 import os
 
-import edacsph
 import numpy as np
+
+import edacsph
 from edacsph import ParticleArray, Scene, lattice
 
 

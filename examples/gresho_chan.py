@@ -5,8 +5,9 @@ azimuthal velocity after a time, with EDAC + transport velocity.   python exampl
 
 import os
 
-import edacsph
 import numpy as np
+
+import edacsph
 from edacsph import ParticleArray, Scene, lattice
 
 

@@ -6,8 +6,9 @@ crossing the walls.   python examples/hydrostatic_tank.py
 
 import os
 
-import edacsph
 import numpy as np
+
+import edacsph
 from edacsph import ParticleArray, Scene, lattice, wall_layers
 
 small = os.environ.get("EDACSPH_EXAMPLE_SMALL") == "1"

@@ -5,8 +5,9 @@
 
 import os
 
-import edacsph
 import numpy as np
+
+import edacsph
 from edacsph import cases
 
 small = os.environ.get("EDACSPH_EXAMPLE_SMALL") == "1"

@@ -11,8 +11,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-import edacsph
 import numpy as np
+
+import edacsph
 from edacsph import Kernel, ParticleArray, Scene, cases, find_pairs
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from edacsph import ParticleArray, _core, find_pairs
 
 

@@ -13,9 +13,10 @@ from __future__ import annotations
 
 import csv
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import Simulation, cases
 from edacsph.analysis import (
     average_profiles,

@@ -12,6 +12,7 @@ import xml.etree.ElementTree as ET
 
 import h5py
 import pytest
+
 from edacsph.io import list_snapshots, read_snapshot
 
 RUN = [

@@ -6,9 +6,10 @@ thread count cannot change any floating-point sum."""
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import cases
 
 RUNS = [

@@ -3,9 +3,10 @@ conservation in a periodic box, and walls holding a fluid at rest under gravity.
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import ParticleArray, Scene, cases, lattice, wall_layers
 
 TG = cases.get("taylor_green")

@@ -3,13 +3,14 @@ raises a clear ValueError (or the run's BlowUpError) or returns a finite, correc
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 from conftest import brute_force_pairs
-from edacsph import Kernel, ParticleArray, find_neighbors, find_pairs
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+
+import edacsph
+from edacsph import Kernel, ParticleArray, find_neighbors, find_pairs
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 floats = st.floats(allow_nan=True, allow_infinity=True, width=64)

@@ -6,10 +6,11 @@ import json
 import subprocess
 import sys
 
-import edacsph
 import h5py
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import cases, cli
 from edacsph.io import list_snapshots, read_snapshot
 

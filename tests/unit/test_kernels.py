@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
-from edacsph import Kernel
 from scipy import integrate
+
+import edacsph
+from edacsph import Kernel
 
 NAMES = edacsph.kernel_names()
 

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
 from conftest import brute_force_pairs
+
+import edacsph
 from edacsph import find_neighbors, find_pairs
 
 

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import cases, cli
 from edacsph.analysis.interpolate import vorticity
 from edacsph.analysis.plots import animate_run, plot_run

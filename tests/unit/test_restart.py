@@ -3,10 +3,11 @@ as the uninterrupted run."""
 
 from __future__ import annotations
 
-import edacsph
 import h5py
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import cases, cli
 from edacsph.io import list_snapshots, read_snapshot
 

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import cases
 from edacsph.io import list_snapshots
 

@@ -22,9 +22,10 @@ t = 2 TVF has decay 0.36 against edac-tv's 0.013. The test guards the implementa
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import Simulation, cases, schemes
 from edacsph.schemes.tvf import TVF
 

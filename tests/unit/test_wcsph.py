@@ -7,9 +7,10 @@ the thread count) and are stated next to each test with the measured value.
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import ParticleArray, Scene, Simulation, _core, cases, lattice, schemes
 from edacsph.schemes.wcsph import WCSPH
 

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-import edacsph
 import h5py
 import numpy as np
+
+import edacsph
 from edacsph import cases
 from edacsph.io import list_snapshots
 

@@ -4,9 +4,10 @@ Measured results are in the issue notes; the bounds here are what a correct run 
 
 from __future__ import annotations
 
-import edacsph
 import numpy as np
 import pytest
+
+import edacsph
 from edacsph import ParticleArray, Scene, cases, lattice, wall_layers
 
 pytestmark = pytest.mark.slow
