@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import open_tank
 
 import edacsph
-from edacsph import ParticleArray, Scene, cases, lattice, wall_layers
+from edacsph import cases
 
 TG = cases.get("taylor_green")
 
@@ -81,23 +82,8 @@ def test_momentum_conserved_in_periodic_box(form):
     assert np.isclose(f.m.sum(), 1.0)  # mass is carried, never lost
 
 
-def hydrostatic_tank(nx=20, H=0.5, W=1.0, g=1.0, nu=0.05, layers=3):
-    dx = W / nx
-    f = lattice([0, 0], [W, H], dx)
-    w = wall_layers([0, 0], [W, 1.5 * H], dx, layers, sides="lrb")
-    fluid = ParticleArray("fluid", x=f[:, 0], y=f[:, 1], m=dx * dx, rho=1.0, p=0.0)
-    wall = ParticleArray("wall", x=w[:, 0], y=w[:, 1], m=dx * dx, rho=1.0)
-    return Scene(
-        "custom",
-        2,
-        [-layers * dx, -layers * dx],
-        [W + layers * dx, 1.5 * H],
-        [False, False],
-        dx,
-        fluid,
-        wall,
-        dict(rho0=1.0, nu=nu, U=np.sqrt(2 * g * H), g=[0.0, -g], H=H),
-    )
+def hydrostatic_tank(**kw):
+    return open_tank(top=1.5, **kw)
 
 
 @pytest.mark.parametrize("form", ["journal", "seed"])

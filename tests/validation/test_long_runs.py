@@ -6,30 +6,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import open_tank
 
 import edacsph
-from edacsph import ParticleArray, Scene, cases, lattice, wall_layers
+from edacsph import cases
 
 pytestmark = pytest.mark.slow
 
 
-def closed_tank(nx=20, H=0.5, W=1.0, g=1.0, nu=0.05, layers=3):
-    dx = W / nx
-    f = lattice([0, 0], [W, H], dx)
-    w = wall_layers([0, 0], [W, 1.5 * H], dx, layers, sides="lrb")
-    fluid = ParticleArray("fluid", x=f[:, 0], y=f[:, 1], m=dx * dx, rho=1.0, p=0.0)
-    wall = ParticleArray("wall", x=w[:, 0], y=w[:, 1], m=dx * dx, rho=1.0)
-    return Scene(
-        "custom",
-        2,
-        [-layers * dx, -layers * dx],
-        [W + layers * dx, 2 * H],
-        [False, False],
-        dx,
-        fluid,
-        wall,
-        dict(rho0=1.0, nu=nu, U=np.sqrt(2 * g * H), g=[0.0, -g], H=H),
-    )
+def closed_tank(**kw):
+    return open_tank(top=2.0, **kw)
 
 
 def outside(scene, x0=0.0, x1=None, y0=0.0):
