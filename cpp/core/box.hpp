@@ -29,23 +29,18 @@ struct Box {
   }
 
   // Shortest periodic image of a separation. Valid for |d| < L on periodic axes, which holds for
-  // any two points inside the box.
+  // any two points inside the box. Branch-free on the value (two selects), so loops vectorise.
+  static double minimum_image_periodic(double d, double L) {
+    const double hL = 0.5 * L;
+    const double up = d - L, down = d + L;
+    return d > hL ? up : (d < -hL ? down : d);
+  }
   void minimum_image(Vec<D>& d) const {
-    for (int a = 0; a < D; ++a) {
-      if (!periodic[a]) continue;
-      const double L = hi[a] - lo[a];
-      if (d[a] > 0.5 * L)
-        d[a] -= L;
-      else if (d[a] < -0.5 * L)
-        d[a] += L;
-    }
+    for (int a = 0; a < D; ++a)
+      if (periodic[a]) d[a] = minimum_image_periodic(d[a], hi[a] - lo[a]);
   }
   double minimum_image(double d, int a) const {
-    if (!periodic[a]) return d;
-    const double L = hi[a] - lo[a];
-    if (d > 0.5 * L) return d - L;
-    if (d < -0.5 * L) return d + L;
-    return d;
+    return periodic[a] ? minimum_image_periodic(d, hi[a] - lo[a]) : d;
   }
 
   // Bring a coordinate on a periodic axis back into [lo, hi).

@@ -13,22 +13,30 @@ namespace edacsph {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// The profiles are written without data-dependent branches: each piece of a spline is clamped at
+// zero with max(0, .) (a clamped piece contributes an exact zero, so the sum is rounded exactly as
+// the piecewise form) and the support is applied with one final select, so that a pair loop over
+// many neighbours vectorises. The values are bitwise those of the piecewise definitions.
+namespace detail {
+inline double pos(double x) { return x > 0.0 ? x : 0.0; }
+}  // namespace detail
+
 // Cubic B-spline (Monaghan & Lattanzio 1985), support 2h.
 struct CubicSpline {
   static constexpr const char* name = "cubic";
   static constexpr double q_max = 2.0;
   static constexpr double sigma(int dim) { return dim == 2 ? 10.0 / (7.0 * kPi) : 1.0 / kPi; }
   static double w(double q) {
-    if (q >= 2.0) return 0.0;
-    const double t = 2.0 - q;
-    if (q >= 1.0) return 0.25 * t * t * t;
-    return 1.0 - 1.5 * q * q * (1.0 - 0.5 * q);
+    const double t = detail::pos(2.0 - q);
+    const double outer = 0.25 * t * t * t;                   // 1 <= q < 2 (zero beyond)
+    const double inner = 1.0 - 1.5 * q * q * (1.0 - 0.5 * q);  // q < 1
+    return q < 1.0 ? inner : outer;
   }
   static double dwdq(double q) {
-    if (q >= 2.0) return 0.0;
-    const double t = 2.0 - q;
-    if (q >= 1.0) return -0.75 * t * t;
-    return q * (-3.0 + 2.25 * q);
+    const double t = detail::pos(2.0 - q);
+    const double outer = -0.75 * t * t;
+    const double inner = q * (-3.0 + 2.25 * q);
+    return q < 1.0 ? inner : (q < 2.0 ? outer : 0.0);
   }
 };
 
@@ -38,22 +46,20 @@ struct QuinticSpline {
   static constexpr double q_max = 3.0;
   static constexpr double sigma(int dim) { return dim == 2 ? 7.0 / (478.0 * kPi) : 1.0 / (120.0 * kPi); }
   static double w(double q) {
-    if (q >= 3.0) return 0.0;
-    const double a = 3.0 - q, b = 2.0 - q, c = 1.0 - q;
+    const double a = detail::pos(3.0 - q), b = detail::pos(2.0 - q), c = detail::pos(1.0 - q);
     const double a2 = a * a, b2 = b * b, c2 = c * c;
     double s = a2 * a2 * a;
-    if (q < 2.0) s -= 6.0 * b2 * b2 * b;
-    if (q < 1.0) s += 15.0 * c2 * c2 * c;
+    s -= 6.0 * b2 * b2 * b;
+    s += 15.0 * c2 * c2 * c;
     return s;
   }
   static double dwdq(double q) {
-    if (q >= 3.0) return 0.0;
-    const double a = 3.0 - q, b = 2.0 - q, c = 1.0 - q;
+    const double a = detail::pos(3.0 - q), b = detail::pos(2.0 - q), c = detail::pos(1.0 - q);
     const double a2 = a * a, b2 = b * b, c2 = c * c;
     double s = -5.0 * a2 * a2;
-    if (q < 2.0) s += 30.0 * b2 * b2;
-    if (q < 1.0) s -= 75.0 * c2 * c2;
-    return s;
+    s += 30.0 * b2 * b2;
+    s -= 75.0 * c2 * c2;
+    return q < 3.0 ? s : 0.0;
   }
 };
 
@@ -64,14 +70,14 @@ struct WendlandC2 {
   static constexpr double q_max = 2.0;
   static constexpr double sigma(int dim) { return dim == 2 ? 7.0 / (4.0 * kPi) : 21.0 / (16.0 * kPi); }
   static double w(double q) {
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q, t2 = t * t;
-    return t2 * t2 * (2.0 * q + 1.0);
+    const double t = detail::pos(1.0 - 0.5 * q), t2 = t * t;
+    const double s = t2 * t2 * (2.0 * q + 1.0);
+    return q < 2.0 ? s : 0.0;
   }
   static double dwdq(double q) {
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
-    return -5.0 * q * t * t * t;  // d/dq[(1-q/2)^4 (2q+1)]
+    const double t = detail::pos(1.0 - 0.5 * q);
+    const double s = -5.0 * q * t * t * t;  // d/dq[(1-q/2)^4 (2q+1)]
+    return q < 2.0 ? s : 0.0;
   }
 };
 
@@ -81,14 +87,14 @@ struct WendlandC4 {
   static constexpr double q_max = 2.0;
   static constexpr double sigma(int dim) { return dim == 2 ? 9.0 / (4.0 * kPi) : 495.0 / (256.0 * kPi); }
   static double w(double q) {
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q, t2 = t * t;
-    return t2 * t2 * t2 * (35.0 / 12.0 * q * q + 3.0 * q + 1.0);
+    const double t = detail::pos(1.0 - 0.5 * q), t2 = t * t;
+    const double s = t2 * t2 * t2 * (35.0 / 12.0 * q * q + 3.0 * q + 1.0);
+    return q < 2.0 ? s : 0.0;
   }
   static double dwdq(double q) {
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q, t2 = t * t;
-    return -(7.0 / 3.0) * q * (2.0 + 5.0 * q) * t2 * t2 * t;  // d/dq of w, factored
+    const double t = detail::pos(1.0 - 0.5 * q), t2 = t * t;
+    const double s = -(7.0 / 3.0) * q * (2.0 + 5.0 * q) * t2 * t2 * t;  // d/dq of w, factored
+    return q < 2.0 ? s : 0.0;
   }
 };
 
@@ -116,8 +122,8 @@ struct Kernel {
   // (1/r) dW/dr, finite at r = 0 (every shape has dw/dq = O(q) there), so that
   // grad_i W_ij = F(r) x_ij with no division in the pair loop.
   double F(double r) const {
-    if (r < 1e-12 * h) return 0.0;
-    return dWdr(r) / r;
+    const double f = dWdr(r) / r;  // 0/0 at r = 0 is discarded by the select
+    return r < 1e-12 * h ? 0.0 : f;
   }
   Vec<D> gradient(const Vec<D>& xij, double r) const { return F(r) * xij; }
 };
