@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -178,15 +179,18 @@ class CellList {
     return c;
   }
 
+  // Every buffer is a member, so rebuilding a list of the same size allocates nothing.
   void bin() {
-    std::vector<std::int64_t> cell(n_);
+    std::vector<std::int64_t>& cell = cell_unsorted_;
+    cell.resize(n_);
     cell_start_.assign(static_cast<std::size_t>(ncells_) + 1, 0);
     const auto n = static_cast<std::int64_t>(n_);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) cell[static_cast<std::size_t>(i)] = cell_index(static_cast<std::size_t>(i));
     for (std::size_t i = 0; i < n_; ++i) ++cell_start_[static_cast<std::size_t>(cell[i]) + 1];
     for (std::int64_t c = 0; c < ncells_; ++c) cell_start_[c + 1] += cell_start_[c];
-    std::vector<Offset> fill(cell_start_.begin(), cell_start_.end() - 1);
+    std::vector<Offset>& fill = fill_;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
     order_.resize(n_);
     rank_.resize(n_);
     cell_sorted_.resize(n_);
@@ -196,7 +200,8 @@ class CellList {
       rank_[i] = static_cast<PIndex>(k);
       cell_sorted_[k] = cell[i];
     }
-    Column tmp(n_);
+    Column& tmp = tmp_;
+    tmp.resize(n_);
     for (int a = 0; a < D; ++a) {
       const double* src = xs_[a].data();
 #pragma omp parallel for schedule(static)
@@ -216,6 +221,29 @@ class CellList {
   std::vector<PIndex> order_, rank_;
   std::vector<std::int64_t> cell_sorted_;
   std::array<Column, D> xs_;
+  std::vector<std::int64_t> cell_unsorted_;  // scratch of bin()
+  std::vector<Offset> fill_;
+  Column tmp_;
+
+ public:
+  // Scratch space of the neighbour builders (neighbors.hpp), kept with the cell list so that
+  // rebuilding lists every step reuses it instead of allocating. Not part of the list's state.
+  struct Scratch {
+    std::vector<std::vector<PIndex>> parts;  // per block of rows
+    std::vector<Offset> used;                // entries used in each part
+    std::vector<Offset> row_start;           // start of each row in its part
+    std::vector<std::vector<double>> cand;   // per thread: candidate coordinates
+    std::vector<std::vector<PIndex>> cand_id;
+    std::vector<std::vector<std::int32_t>> mask;
+    std::atomic<bool> busy{false};
+    Scratch() = default;
+    Scratch(const Scratch&) {}  // a copied cell list starts with empty scratch
+    Scratch& operator=(const Scratch&) { return *this; }
+  };
+  Scratch& scratch() const { return scratch_; }
+
+ private:
+  mutable Scratch scratch_;
 };
 
 }  // namespace edacsph

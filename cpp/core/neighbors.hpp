@@ -5,7 +5,9 @@
 // results are concatenated in block order: the output is identical for any number of threads.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "cell_list.hpp"
@@ -23,57 +25,268 @@ struct NeighborList {
 
 namespace detail {
 constexpr std::size_t kBlock = 1024;
+// Rows per work unit of the list builders: small enough that a few thousand particles still make
+// enough units for every thread, fixed so that the output never depends on the thread count.
+constexpr std::size_t kRowBlock = 256;
+// Along a periodic axis with at least this many cells, a point and a candidate from a directly
+// adjacent (unwrapped) cell are less than 2 cell widths <= 2L/5 apart, so the minimum image is the
+// identity for them and can be skipped; only cells on the faces of such an axis apply it.
+constexpr std::int64_t kMinCellsNoImage = 5;
+
+struct Segment {
+  Offset begin, end;
+};
+
+// The 3^D stencil of a cell as runs of contiguous sorted positions (cells adjacent along the last
+// axis are adjacent in memory), in exactly the order CellList::for_each_neighbor_cell visits them.
+struct Stencil {
+  std::array<Segment, 27> seg{};
+  int n = 0;
+  unsigned image = 0;  // bit a set: axis a needs the minimum image for this cell
+};
+
+template <int D>
+void make_stencil(const CellList<D>& cells, std::int64_t cell, Stencil& st) {
+  const auto& nc = cells.cells_per_axis();
+  const Box<D>& box = cells.box();
+  const auto& start = cells.cell_start();
+  std::array<std::array<std::int64_t, 3>, D> cand{};
+  std::array<int, D> count{};
+  std::int64_t rest = cell;
+  st.n = 0;
+  st.image = 0;
+  for (int a = D - 1; a >= 0; --a) {
+    const std::int64_t c = rest % nc[a];
+    rest /= nc[a];
+    int m = 0;
+    for (int off = -1; off <= 1; ++off) {
+      std::int64_t cc = c + off;
+      if (box.periodic[a]) {
+        cc = (cc + nc[a]) % nc[a];
+      } else if (cc < 0 || cc >= nc[a]) {
+        continue;
+      }
+      bool dup = false;
+      for (int t = 0; t < m; ++t) dup = dup || cand[a][t] == cc;
+      if (!dup) cand[a][m++] = cc;
+    }
+    count[a] = m;
+    if (box.periodic[a] && (nc[a] < kMinCellsNoImage || c == 0 || c == nc[a] - 1)) st.image |= 1u << a;
+  }
+  auto add_row = [&](std::int64_t base) {
+    const auto& cz = cand[D - 1];
+    int t = 0;
+    while (t < count[D - 1]) {
+      int u = t;
+      while (u + 1 < count[D - 1] && cz[u + 1] == cz[u] + 1) ++u;
+      const Offset b = start[static_cast<std::size_t>(base + cz[t])];
+      const Offset e = start[static_cast<std::size_t>(base + cz[u] + 1)];
+      if (e > b) st.seg[st.n++] = {b, e};
+      t = u + 1;
+    }
+  };
+  if constexpr (D == 2) {
+    for (int i = 0; i < count[0]; ++i) add_row(cand[0][i] * nc[1]);
+  } else {
+    for (int i = 0; i < count[0]; ++i)
+      for (int j = 0; j < count[1]; ++j) add_row((cand[0][i] * nc[1] + cand[1][j]) * nc[2]);
+  }
+}
+
+// Per-thread candidate buffers: the stencil's points copied into one contiguous run (coordinates
+// axis by axis, and their particle indices), so that the distance test is one long vector loop.
+struct Candidates {
+  std::vector<double> x;  // D runs of `cap` values
+  std::vector<PIndex> id;
+  std::vector<std::int32_t> keep;
+  std::size_t n = 0, cap = 0;
+};
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+inline Candidates& thread_candidates() {
+  static thread_local Candidates c;
+  return c;
+}
+
+template <int D>
+void gather_candidates(const CellList<D>& cells, const Stencil& st, Candidates& c) {
+  std::size_t total = 0;
+  for (int s = 0; s < st.n; ++s) total += static_cast<std::size_t>(st.seg[s].end - st.seg[s].begin);
+  if (total > c.cap) {
+    c.cap = std::max<std::size_t>(total, 2 * c.cap);
+    c.x.resize(D * c.cap);
+    c.id.resize(c.cap);
+    c.keep.resize(c.cap);
+  }
+  const auto& order = cells.order();
+  std::size_t o = 0;
+  for (int s = 0; s < st.n; ++s) {
+    const auto b = static_cast<std::size_t>(st.seg[s].begin), e = static_cast<std::size_t>(st.seg[s].end);
+    for (int a = 0; a < D; ++a) std::copy(cells.sorted_coords(a) + b, cells.sorted_coords(a) + e, c.x.data() + a * c.cap + o);
+    std::copy(order.begin() + static_cast<std::ptrdiff_t>(b), order.begin() + static_cast<std::ptrdiff_t>(e),
+              c.id.data() + o);
+    o += e - b;
+  }
+  c.n = total;
+}
+
+// Append to `out` the indices of the candidates within the radius of xi (strictly), in candidate
+// order; with EXCL, also drop the candidate whose index is `self`. Returns how many were kept.
+// The distance is computed exactly as CellList::distance2 (minimum image on the axes in IMG), so
+// the list is bitwise the one a candidate-by-candidate test gives.
+template <int D, unsigned IMG, bool EXCL>
+std::size_t select_within(Candidates& c, const std::array<double, D>& xi, const std::array<double, D>& L,
+                          double r2max, PIndex self, PIndex* out) {
+  const std::size_t n = c.n;
+  const double* x = c.x.data();
+  const PIndex* id = c.id.data();
+  std::int32_t* keep = c.keep.data();
+  const std::size_t cap = c.cap;
+#pragma omp simd
+  for (std::size_t t = 0; t < n; ++t) {
+    double d = x[t] - xi[0];
+    if constexpr ((IMG & 1u) != 0) d = Box<D>::minimum_image_periodic(d, L[0]);
+    double r2 = d * d;
+    for (int a = 1; a < D; ++a) {
+      double e = x[a * cap + t] - xi[a];
+      if ((IMG >> a) & 1u) e = Box<D>::minimum_image_periodic(e, L[a]);
+      r2 += e * e;
+    }
+    bool ok = r2 < r2max;
+    if constexpr (EXCL) ok = ok && id[t] != self;
+    keep[t] = ok ? 1 : 0;
+  }
+  std::size_t m = 0;
+  for (std::size_t t = 0; t < n; ++t) {  // branch-free compaction
+    out[m] = id[t];
+    m += static_cast<std::size_t>(keep[t]);
+  }
+  return m;
+}
+
+template <int D, bool EXCL>
+std::size_t select_dispatch(unsigned image, Candidates& c, const std::array<double, D>& xi,
+                            const std::array<double, D>& L, double r2max, PIndex self, PIndex* out) {
+  switch (image) {
+    case 0: return select_within<D, 0, EXCL>(c, xi, L, r2max, self, out);
+    case 1: return select_within<D, 1, EXCL>(c, xi, L, r2max, self, out);
+    case 2: return select_within<D, 2, EXCL>(c, xi, L, r2max, self, out);
+    case 3: return select_within<D, 3, EXCL>(c, xi, L, r2max, self, out);
+    default: break;
+  }
+  if constexpr (D == 3) {
+    switch (image) {
+      case 4: return select_within<D, 4, EXCL>(c, xi, L, r2max, self, out);
+      case 5: return select_within<D, 5, EXCL>(c, xi, L, r2max, self, out);
+      case 6: return select_within<D, 6, EXCL>(c, xi, L, r2max, self, out);
+      default: return select_within<D, 7, EXCL>(c, xi, L, r2max, self, out);
+    }
+  }
+  return 0;
+}
+
+// Exclusive use of a cell list's scratch (or of a private one if another build holds it).
+template <int D>
+class ScratchLease {
+ public:
+  explicit ScratchLease(const CellList<D>& cells) {
+    bool expected = false;
+    auto& sc = cells.scratch();
+    if (sc.busy.compare_exchange_strong(expected, true)) {
+      s_ = &sc;
+    } else {
+      own_ = std::make_unique<typename CellList<D>::Scratch>();
+      s_ = own_.get();
+    }
+  }
+  ~ScratchLease() {
+    if (!own_) s_->busy.store(false);
+  }
+  ScratchLease(const ScratchLease&) = delete;
+  ScratchLease& operator=(const ScratchLease&) = delete;
+  typename CellList<D>::Scratch& get() { return *s_; }
+
+ private:
+  typename CellList<D>::Scratch* s_ = nullptr;
+  std::unique_ptr<typename CellList<D>::Scratch> own_;
+};
+
+// Make room for `need` entries in a part; it only ever grows, so a steady state allocates nothing.
+inline PIndex* reserve_part(std::vector<PIndex>& part, std::size_t need) {
+  if (part.size() < need) part.resize(std::max(need, part.size() + part.size() / 2));
+  return part.data();
+}
+
+template <int D>
+std::array<double, D> box_lengths(const Box<D>& box) {
+  std::array<double, D> L{};
+  for (int a = 0; a < D; ++a) L[a] = box.hi[a] - box.lo[a];
+  return L;
+}
 
 }  // namespace detail
 
 // Every j with |x_i - x_j| < radius (minimum image), for each particle i in input order; i itself is
 // included when include_self. Within a row, neighbours come in cell-stencil order. Rows are found in
 // cell-sorted order (neighbouring cells are then close in memory) and scattered to input order.
+//
+// All particles of a cell share their candidates: the stencil is gathered once per cell into a
+// contiguous buffer, and each particle's row is a vectorised distance test over it followed by a
+// branch-free compaction. Work buffers live in the cell list's scratch and are reused.
 template <int D>
 void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborList& out) {
   const std::size_t n = cells.size();
   const double r2max = cells.radius() * cells.radius();
-  const std::size_t nblocks = (n + detail::kBlock - 1) / detail::kBlock;
-  std::vector<std::vector<PIndex>> parts(nblocks);
-  std::vector<Offset> row_start(n + 1, 0);  // start of sorted row k inside its block's buffer
+  const std::size_t nblocks = (n + detail::kRowBlock - 1) / detail::kRowBlock;
+  detail::ScratchLease<D> lease(cells);
+  auto& sc = lease.get();
+  if (sc.parts.size() < nblocks) sc.parts.resize(nblocks);
+  sc.used.assign(nblocks, 0);
+  sc.row_start.resize(n + 1);
   const auto& order = cells.order();
-  const auto& start = cells.cell_start();
-#pragma omp parallel for schedule(dynamic, 4)
+  const std::array<double, D> L = detail::box_lengths(cells.box());
+#pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(nblocks); ++b) {
-    auto& buf = parts[static_cast<std::size_t>(b)];
-    buf.reserve(detail::kBlock * 32);
-    const std::size_t k0 = static_cast<std::size_t>(b) * detail::kBlock, k1 = std::min(n, k0 + detail::kBlock);
+    auto& part = sc.parts[static_cast<std::size_t>(b)];
+    detail::Candidates& cand = detail::thread_candidates();
+    detail::Stencil st;
+    std::int64_t cur = -1;
+    std::size_t used = 0;
+    const std::size_t k0 = static_cast<std::size_t>(b) * detail::kRowBlock, k1 = std::min(n, k0 + detail::kRowBlock);
     for (std::size_t k = k0; k < k1; ++k) {
-      row_start[k] = static_cast<Offset>(buf.size());
-      cells.for_each_neighbor_cell(cells.cell_of_sorted(k), [&](std::int64_t c) {
-        for (Offset m = start[c]; m < start[c + 1]; ++m) {
-          const auto mm = static_cast<std::size_t>(m);
-          if (mm == k) {
-            if (include_self) buf.push_back(order[mm]);
-          } else if (cells.distance2(k, mm) < r2max) {
-            buf.push_back(order[mm]);
-          }
-        }
-      });
+      const std::int64_t cell = cells.cell_of_sorted(k);
+      if (cell != cur) {
+        detail::make_stencil(cells, cell, st);
+        detail::gather_candidates(cells, st, cand);
+        cur = cell;
+      }
+      sc.row_start[k] = static_cast<Offset>(used);
+      PIndex* dst = detail::reserve_part(part, used + cand.n) + used;
+      std::array<double, D> xi{};
+      for (int a = 0; a < D; ++a) xi[a] = cells.sorted_coords(a)[k];
+      used += include_self ? detail::select_dispatch<D, false>(st.image, cand, xi, L, r2max, 0, dst)
+                           : detail::select_dispatch<D, true>(st.image, cand, xi, L, r2max, order[k], dst);
     }
+    sc.used[static_cast<std::size_t>(b)] = static_cast<Offset>(used);
   }
   // Row lengths in input order, then offsets, then copy each row to its place.
   out.offsets.assign(n + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t b = k / detail::kBlock;
-    const Offset end = (k + 1 < n && (k + 1) / detail::kBlock == b) ? row_start[k + 1]
-                                                                     : static_cast<Offset>(parts[b].size());
-    out.offsets[static_cast<std::size_t>(order[k]) + 1] = end - row_start[k];
+    const std::size_t b = k / detail::kRowBlock;
+    const Offset end = (k + 1 < n && (k + 1) / detail::kRowBlock == b) ? sc.row_start[k + 1] : sc.used[b];
+    out.offsets[static_cast<std::size_t>(order[k]) + 1] = end - sc.row_start[k];
   }
   for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
   out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
 #pragma omp parallel for schedule(static)
   for (std::int64_t kk = 0; kk < static_cast<std::int64_t>(n); ++kk) {
     const auto k = static_cast<std::size_t>(kk);
-    const auto& buf = parts[k / detail::kBlock];
+    const PIndex* src = sc.parts[k / detail::kRowBlock].data() + sc.row_start[k];
     const auto i = static_cast<std::size_t>(order[k]);
     const Offset len = out.offsets[i + 1] - out.offsets[i];
-    std::copy_n(buf.begin() + row_start[k], len, out.indices.begin() + out.offsets[i]);
+    PIndex* dst = out.indices.data() + out.offsets[i];
+    for (Offset t = 0; t < len; ++t) dst[t] = src[t];
   }
 }
 
@@ -83,37 +296,47 @@ template <int D>
 void build_query_list(const CellList<D>& cells, const CCols<D>& tgt, std::size_t n,
                       NeighborList& out) {
   const double r2max = cells.radius() * cells.radius();
-  const std::size_t nblocks = (n + detail::kBlock - 1) / detail::kBlock;
-  std::vector<std::vector<PIndex>> parts(nblocks);
+  const std::size_t nblocks = (n + detail::kRowBlock - 1) / detail::kRowBlock;
+  detail::ScratchLease<D> lease(cells);
+  auto& sc = lease.get();
+  if (sc.parts.size() < nblocks) sc.parts.resize(nblocks);
+  sc.used.assign(nblocks, 0);
   out.offsets.assign(n + 1, 0);
-  const auto& order = cells.order();
-  const auto& start = cells.cell_start();
   const Box<D>& box = cells.box();
-#pragma omp parallel for schedule(dynamic, 4)
+  const std::array<double, D> L = detail::box_lengths(box);
+#pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(nblocks); ++b) {
-    auto& buf = parts[static_cast<std::size_t>(b)];
-    const std::size_t i0 = static_cast<std::size_t>(b) * detail::kBlock, i1 = std::min(n, i0 + detail::kBlock);
+    auto& part = sc.parts[static_cast<std::size_t>(b)];
+    detail::Candidates& cand = detail::thread_candidates();
+    detail::Stencil st;
+    std::int64_t cur = -1;
+    std::size_t used = 0;
+    const std::size_t i0 = static_cast<std::size_t>(b) * detail::kRowBlock, i1 = std::min(n, i0 + detail::kRowBlock);
     for (std::size_t i = i0; i < i1; ++i) {
-      Vec<D> xi;
-      for (int a = 0; a < D; ++a) xi[a] = box.periodic[a] ? box.wrap(tgt[a][i], a) : tgt[a][i];
-      const std::size_t before = buf.size();
-      cells.for_each_neighbor_cell(cells.cell_of_point(xi), [&](std::int64_t c) {
-        for (Offset m = start[c]; m < start[c + 1]; ++m) {
-          double r2 = 0.0;
-          for (int a = 0; a < D; ++a) {
-            const double d = box.minimum_image(cells.sorted_coords(a)[m] - xi[a], a);
-            r2 += d * d;
-          }
-          if (r2 < r2max) buf.push_back(order[static_cast<std::size_t>(m)]);
-        }
-      });
-      out.offsets[i + 1] = static_cast<Offset>(buf.size() - before);
+      Vec<D> x;
+      std::array<double, D> xi{};
+      for (int a = 0; a < D; ++a) xi[a] = x[a] = box.periodic[a] ? box.wrap(tgt[a][i], a) : tgt[a][i];
+      const std::int64_t cell = cells.cell_of_point(x);
+      if (cell != cur) {
+        detail::make_stencil(cells, cell, st);
+        detail::gather_candidates(cells, st, cand);
+        cur = cell;
+      }
+      PIndex* dst = detail::reserve_part(part, used + cand.n) + used;
+      const std::size_t m = detail::select_dispatch<D, false>(st.image, cand, xi, L, r2max, 0, dst);
+      used += m;
+      out.offsets[i + 1] = static_cast<Offset>(m);
     }
+    sc.used[static_cast<std::size_t>(b)] = static_cast<Offset>(used);
   }
   for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
-  out.indices.clear();
-  out.indices.reserve(static_cast<std::size_t>(out.offsets[n]));
-  for (auto& p : parts) out.indices.insert(out.indices.end(), p.begin(), p.end());
+  out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < static_cast<std::int64_t>(nblocks); ++b) {
+    const auto bb = static_cast<std::size_t>(b);
+    const PIndex* src = sc.parts[bb].data();
+    std::copy(src, src + sc.used[bb], out.indices.data() + out.offsets[bb * detail::kRowBlock]);
+  }
 }
 
 // Pairs found block by block; `write` joins them in block order into two index arrays.
