@@ -7,6 +7,14 @@
 #include <stdexcept>
 #include <string>
 
+// Forces inlining of the small functions and lambdas called inside vectorised row loops (GCC
+// otherwise judges some of them cold and leaves a call in the loop, which stops vectorisation).
+#if defined(__GNUC__)
+#define EDACSPH_INLINE __attribute__((always_inline))
+#else
+#define EDACSPH_INLINE
+#endif
+
 namespace edacsph {
 
 // A small fixed-size vector; D is a template parameter so 2D code carries no third component.

@@ -5,9 +5,12 @@
 // count: results are bitwise identical with 1 or N threads, and no atomics are needed.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
+#include <vector>
 
 #include "../box.hpp"
 #include "../neighbors.hpp"
@@ -54,6 +57,161 @@ inline void for_each_pair(const Box<D>& box, const NeighborList& nl, std::size_t
     q.r = std::sqrt(q.r2);
     f(q);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Row-wise pair loops (the fast path of the built-in stages).
+//
+// A stage that wants vectorised arithmetic takes a destination's row in two passes: first every
+// entry's terms, in one loop over the row that the compiler turns into SIMD code (gathers of the
+// source columns, minimum image by selects, sqrt, kernel, the equation's arithmetic), written to
+// per-thread buffers; then the sums, in the row's stored order, one addition at a time. Every sum
+// is thus the same sequence of roundings as the for_each_pair fold it replaces, whatever the
+// vector width or the thread count. Buffers are per thread and reused: no allocation in a steady
+// state.
+
+// Per-thread scratch: `nfields` arrays of `cap` doubles.
+struct RowScratch {
+  std::vector<double> buf;
+  std::size_t cap = 0;
+  int nfields = 0;
+  void ensure(std::size_t n, int fields) {
+    if (n <= cap && fields <= nfields) return;
+    if (n > cap) cap = std::max<std::size_t>(64, n + n / 2);
+    nfields = std::max(fields, nfields);
+    buf.assign(cap * static_cast<std::size_t>(nfields), 0.0);
+  }
+  double* field(int k) { return buf.data() + cap * static_cast<std::size_t>(k); }
+};
+
+// Returned by a call that is not inlined, so that a loop fetches its thread's scratch once.
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+inline RowScratch& thread_row_scratch() {
+  static thread_local RowScratch s;
+  return s;
+}
+
+// for_each_particle with the calling thread's row scratch: body(i, scratch). Same static schedule.
+template <class Body>
+void for_each_particle_rows(std::size_t n, Body&& body) {
+#pragma omp parallel
+  {
+    RowScratch& rs = thread_row_scratch();
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) body(static_cast<std::size_t>(i), rs);
+  }
+}
+
+namespace detail {
+template <int D>
+inline unsigned periodic_mask(const Box<D>& box, typename NonDeduced<std::array<double, D>>::type& L) {
+  unsigned per = 0;
+  for (int a = 0; a < D; ++a) {
+    L[a] = box.hi[a] - box.lo[a];
+    if (box.periodic[a]) per |= 1u << a;
+  }
+  return per;
+}
+
+// Call f(std::integral_constant<unsigned, PER>{}) for the run-time mask of periodic axes.
+template <int D, class F>
+inline void with_periodic_mask(unsigned per, F&& f) {
+  switch (per) {
+    case 0: f(std::integral_constant<unsigned, 0>{}); return;
+    case 1: f(std::integral_constant<unsigned, 1>{}); return;
+    case 2: f(std::integral_constant<unsigned, 2>{}); return;
+    case 3: f(std::integral_constant<unsigned, 3>{}); return;
+    default: break;
+  }
+  if constexpr (D == 3) {
+    switch (per) {
+      case 4: f(std::integral_constant<unsigned, 4>{}); return;
+      case 5: f(std::integral_constant<unsigned, 5>{}); return;
+      case 6: f(std::integral_constant<unsigned, 6>{}); return;
+      default: f(std::integral_constant<unsigned, 7>{}); return;
+    }
+  }
+}
+
+template <int D, unsigned PER, class E>
+inline void row_simd_impl(const PIndex* idx, std::size_t n, const Vec<D>& xi, const CCols<D>& xs,
+                          const std::array<double, D>& L, const E& e) {
+  const double x0 = xi[0], x1 = xi[1], x2 = xi[D - 1];
+  const double* s0 = xs[0];
+  const double* s1 = xs[1];
+  const double* s2 = xs[D - 1];
+  const double L0 = L[0], L1 = L[1], L2 = L[D - 1];
+#pragma omp simd
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto j = static_cast<std::size_t>(idx[t]);
+    double d0 = x0 - s0[j];
+    if constexpr ((PER & 1u) != 0) d0 = Box<D>::minimum_image_periodic(d0, L0);
+    double d1 = x1 - s1[j];
+    if constexpr ((PER & 2u) != 0) d1 = Box<D>::minimum_image_periodic(d1, L1);
+    // Summed as Eigen's squaredNorm does: x^2 + y^2 in 2D, x^2 + (y^2 + z^2) in 3D.
+    double r2;
+    double d2 = 0.0;
+    if constexpr (D == 3) {
+      d2 = x2 - s2[j];
+      if constexpr ((PER & 4u) != 0) d2 = Box<D>::minimum_image_periodic(d2, L2);
+      r2 = d0 * d0 + (d1 * d1 + d2 * d2);
+    } else {
+      r2 = d0 * d0 + d1 * d1;
+    }
+    e(t, j, d0, d1, d2, r2, std::sqrt(r2));
+  }
+  (void)s2;
+  (void)x2;
+  (void)L2;
+}
+}  // namespace detail
+
+// Call e(t, j, x, y, z, r^2, r) for every entry t of row i of `nl` (sources at columns xs), with
+// x_ij = (x, y, z) (z = 0 in 2D), r^2 and r exactly as for_each_pair computes them, in one loop
+// meant to vectorise: e should only compute and store into per-entry buffers at t. (Scalars rather
+// than a small array: GCC does not vectorise a loop with an aggregate in it.) Returns the row length.
+template <int D, class E>
+inline std::size_t row_simd(const Box<D>& box, const NeighborList& nl, std::size_t i, const Vec<D>& xi,
+                            const CCols<D>& xs, const E& e) {
+  const PIndex* idx = nl.indices.data() + nl.offsets[i];
+  const auto n = static_cast<std::size_t>(nl.offsets[i + 1] - nl.offsets[i]);
+  std::array<double, D> L{};
+  const unsigned per = detail::periodic_mask(box, L);
+  detail::with_periodic_mask<D>(per, [&](auto PER) {
+    detail::row_simd_impl<D, decltype(PER)::value>(idx, n, xi, xs, L, e);
+  });
+  return n;
+}
+
+inline std::size_t row_length(const NeighborList& nl, std::size_t i) {
+  return static_cast<std::size_t>(nl.offsets[i + 1] - nl.offsets[i]);
+}
+
+// s + v[0] + v[1] + ... one addition at a time, in order (the fold of a for_each_pair loop).
+inline double ordered_sum(double s, const double* v, std::size_t n) {
+  for (std::size_t t = 0; t < n; ++t) s += v[t];
+  return s;
+}
+
+// The sum over row i of W(r_ij), added to s in row order.
+template <int D, class K>
+inline double row_kernel_sum(const Box<D>& box, const NeighborList& nl, std::size_t i, const Vec<D>& xi,
+                             const CCols<D>& xs, const K& kern, RowScratch& rs, double s) {
+  const std::size_t n = row_length(nl, i);
+  rs.ensure(n, 1);
+  double* w = rs.field(0);
+  row_simd(box, nl, i, xi, xs,
+           [&](std::size_t t, std::size_t, double, double, double, double, double r) EDACSPH_INLINE { w[t] = kern.W(r); });
+  return ordered_sum(s, w, n);
+}
+
+// The position of `self` in a row of n indices, or n if it is not there.
+inline std::size_t find_in_row(const PIndex* idx, std::size_t n, PIndex self) {
+  for (std::size_t t = 0; t < n; ++t)
+    if (idx[t] == self) return t;
+  return n;
 }
 
 }  // namespace edacsph

@@ -113,21 +113,19 @@ class System {
     const double* m = f.data("m");
     const bool walls = has_wall();
     const auto xw = walls ? wall_->cpositions() : xf;
-    for_each_particle(f.size(), [&](std::size_t i) {
+    for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
       const Vec<D> xi = load<D>(xf, i);
-      double s = 0.0;
-      for_each_pair(box_, ff_, i, xi, xf, [&](const Pair<D>& q) { s += kern.W(q.r); });
-      if (walls) for_each_pair(box_, fw_, i, xi, xw, [&](const Pair<D>& q) { s += kern.W(q.r); });
+      double s = row_kernel_sum(box_, ff_, i, xi, xf, kern, rs, 0.0);
+      if (walls) s = row_kernel_sum(box_, fw_, i, xi, xw, kern, rs, s);
       sig[i] = s;
       if (rho) rho[i] = m[i] * s;
     });
     if (!walls) return;
     double* sw = wall_->data("sigma");
-    for_each_particle(wall_->size(), [&](std::size_t w) {
+    for_each_particle_rows(wall_->size(), [&](std::size_t w, RowScratch& rs) {
       const Vec<D> xi = load<D>(xw, w);
-      double s = 0.0;
-      for_each_pair(box_, wf_, w, xi, xf, [&](const Pair<D>& q) { s += kern.W(q.r); });
-      for_each_pair(box_, ww_, w, xi, xw, [&](const Pair<D>& q) { s += kern.W(q.r); });
+      double s = row_kernel_sum(box_, wf_, w, xi, xf, kern, rs, 0.0);
+      s = row_kernel_sum(box_, ww_, w, xi, xw, kern, rs, s);
       sw[w] = s;
     });
   }
