@@ -77,44 +77,135 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
   const double* sigw = walls ? w.data("sigma") : sig;
   const double c2 = P.c0 * P.c0;
 
-  for_each_particle(f.size(), [&](std::size_t i) {
+  // One row at a time: the terms of every entry in one vectorised loop (the arithmetic of the
+  // equations/*.hpp functions, written out so that it vectorises, with the same operations in the
+  // same order), then the sums in row order, each term added separately exactly as the per-pair
+  // fold `acc += a; acc += b; ...` does. Results are bitwise those of that fold.
+  constexpr int kT1 = 0, kT2 = D, kT3 = 2 * D, kB = 3 * D, kDp = 4 * D, kFields = 4 * D + 1;
+  const double nu = P.nu, eta2 = P.eta2, pb = P.pb, nu_e = P.nu_edac;
+  const bool edac = P.edac;
+  for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
     const Vec<D> xi = load<D>(xf, i), ui = load<D>(uf, i);
     const double mi = m[i], rhoi = rho[i], pi = p[i], Vi = 1.0 / sig[i];
     const double pa = pavg ? pavg[i] : 0.0;
     const Mat<D> Ai = eq::artificial_stress<D>(rhoi, ui, load<D>(uh, i));
-    Vec<D> acc = Vec<D>::Zero(), acch = Vec<D>::Zero();
+    // Scalars, not the matrix: a matrix read inside the row loop keeps GCC from vectorising it.
+    const double A00 = Ai(0, 0), A01 = Ai(0, 1), A10 = Ai(1, 0), A11 = Ai(1, 1);
+    const double A02 = Ai(0, D - 1), A12 = Ai(1, D - 1), A20 = Ai(D - 1, 0), A21 = Ai(D - 1, 1), A22 = Ai(D - 1, D - 1);
+    (void)A02, (void)A12, (void)A20, (void)A21, (void)A22;
+    const double ui0 = ui[0], ui1 = ui[1], ui2 = ui[D - 1];
+    const double Vi2 = Vi * Vi, mui = rhoi * nu, pia = pi - pa;
+    std::array<double, D> acc{}, acch{};
     double dpdt = 0.0;
 
-    auto common = [&](const Pair<D>& q, double mj, double rhoj, double Vj, double pj, const Vec<D>& uj,
-                      const Vec<D>& uvisc, const Vec<D>& gradW, double Fij) {
-      acc += eq::ipa_pressure_shifted(mi, Vi, Vj, pi, rhoi, pj, rhoj, pa) * gradW;
-      acc += eq::ipa_viscosity(mi, Vi, Vj, rhoi, rhoj, P.nu, Fij, q.r2, P.eta2) * (ui - uvisc);
-      acch += eq::background_pressure(P.pb, mi, Vi, Vj) * gradW;
-      if (P.edac)
-        dpdt += eq::edac_divergence(c2, mj, rhoi, rhoj, (ui - uj).dot(gradW)) +
-                eq::edac_diffusion_ipa(mi, Vi, Vj, rhoi, rhoj, P.nu_edac, pi - pj, Fij, q.r2, P.eta2);
+    // Terms shared by fluid and wall sources: pressure (t1), viscosity (t2), background pressure
+    // (b), pressure rate (dp). uj enters the divergence, uv the viscous term.
+    auto common = [&](std::size_t t, double* const* F, double g0, double g1, double g2, double r2, double Fr,
+                      double mj, double rhoj, double Vj, double pj, double uj0, double uj1, double uj2, double uv0,
+                      double uv1, double uv2) EDACSPH_INLINE {
+      const double X = Vi2 + Vj * Vj;
+      const double pij = (rhoj * pia + rhoi * (pj - pa)) / (rhoi + rhoj);
+      const double sp = -X * pij / mi;
+      const double Fij = Fr * r2;
+      const double muj = rhoj * nu;
+      const double etaij = 2.0 * mui * muj / (mui + muj);
+      const double sv = X * etaij * Fij / (mi * (r2 + eta2));
+      const double bg = -pb * X / mi;
+      F[kT1][t] = sp * g0;
+      F[kT1 + 1][t] = sp * g1;
+      F[kT2][t] = sv * (ui0 - uv0);
+      F[kT2 + 1][t] = sv * (ui1 - uv1);
+      F[kB][t] = bg * g0;
+      F[kB + 1][t] = bg * g1;
+      if constexpr (D == 3) {
+        F[kT1 + 2][t] = sp * g2;
+        F[kT2 + 2][t] = sv * (ui2 - uv2);
+        F[kB + 2][t] = bg * g2;
+      }
+      // Dot products pair as Eigen's: a0 b0 + a1 b1 in 2D, a0 b0 + (a1 b1 + a2 b2) in 3D.
+      const double udg = D == 2 ? (ui0 - uj0) * g0 + (ui1 - uj1) * g1
+                                : (ui0 - uj0) * g0 + ((ui1 - uj1) * g1 + (ui2 - uj2) * g2);
+      const double div = rhoi / rhoj * c2 * mj * udg;
+      const double etae = 2.0 * nu_e * rhoi * rhoj / (rhoi + rhoj);
+      const double diff = X / mi * etae * (pi - pj) * Fij / (r2 + eta2);
+      F[kDp][t] = div + diff;
+      (void)g2;
+      (void)uj2;
+      (void)uv2;
     };
 
-    for_each_pair(box, sys.ff(), i, xi, xf, [&](const Pair<D>& q) {
-      const auto j = static_cast<std::size_t>(q.j);
-      if (j == i) return;
-      const double Fr = kern.F(q.r);
-      const Vec<D> gradW = Fr * q.xij;
-      const Vec<D> uj = load<D>(uf, j);
+    // Fluid sources.
+    const NeighborList& ff = sys.ff();
+    std::size_t n = row_length(ff, i);
+    rs.ensure(n, kFields);
+    std::array<double*, kFields> F{};
+    for (int k = 0; k < kFields; ++k) F[k] = rs.field(k);
+    double* const* Fp = F.data();
+    row_simd(box, ff, i, xi, xf, [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+      const double Fr = kern.F(r);
+      const double g0 = Fr * x0, g1 = Fr * x1, g2 = Fr * x2;
       const double Vj = 1.0 / sig[j];
-      common(q, m[j], rho[j], Vj, p[j], uj, uj, gradW, Fr * q.r2);
-      const Mat<D> Aj = eq::artificial_stress<D>(rho[j], uj, load<D>(uh, j));
-      acc += eq::artificial_stress_term<D>(mi, Vi, Vj, Ai, Aj, gradW);  // fluid sources only
+      const double rhoj = rho[j];
+      const double uj0 = uf[0][j], uj1 = uf[1][j], uj2 = uf[D - 1][j];
+      common(t, Fp, g0, g1, g2, r2, Fr, m[j], rhoj, Vj, p[j], uj0, uj1, uj2, uj0, uj1, uj2);
+      // Artificial stress (fluid sources only): (V_i^2 + V_j^2)/m_i * 0.5 * (A_i + A_j) grad W,
+      // A_j = rho_j u_j (x) (uhat_j - u_j). (Eigen folds the scalar into the matrix of that
+      // product: the terms are (c M_ab) g_b, summed over b in order, as here.)
+      const double c = (Vi2 + Vj * Vj) / mi * 0.5;
+      const double ru0 = rhoj * uj0, ru1 = rhoj * uj1, ru2 = rhoj * uj2;
+      const double w0 = uh[0][j] - uj0, w1 = uh[1][j] - uj1, w2 = uh[D - 1][j] - uj2;
+      if constexpr (D == 2) {
+        Fp[kT3][t] = c * (A00 + ru0 * w0) * g0 + c * (A01 + ru0 * w1) * g1;
+        Fp[kT3 + 1][t] = c * (A10 + ru1 * w0) * g0 + c * (A11 + ru1 * w1) * g1;
+      } else {
+        Fp[kT3][t] = c * (A00 + ru0 * w0) * g0 + (c * (A01 + ru0 * w1) * g1 + c * (A02 + ru0 * w2) * g2);
+        Fp[kT3 + 1][t] =
+            c * (A10 + ru1 * w0) * g0 + (c * (A11 + ru1 * w1) * g1 + c * (A12 + ru1 * w2) * g2);
+        Fp[kT3 + 2][t] =
+            c * (A20 + ru2 * w0) * g0 + (c * (A21 + ru2 * w1) * g1 + c * (A22 + ru2 * w2) * g2);
+      }
+      (void)ru2;
+      (void)w2;
     });
+    // Sums in row order, skipping the particle itself (no self term in any rate).
+    const std::size_t self = find_in_row(ff.indices.data() + ff.offsets[i], n, static_cast<PIndex>(i));
+    auto add_fluid = [&](std::size_t t0, std::size_t t1) {
+      for (std::size_t t = t0; t < t1; ++t) {
+        for (int a = 0; a < D; ++a) {
+          acc[a] += Fp[kT1 + a][t];
+          acc[a] += Fp[kT2 + a][t];
+          acch[a] += Fp[kB + a][t];
+        }
+        if (edac) dpdt += Fp[kDp][t];
+        for (int a = 0; a < D; ++a) acc[a] += Fp[kT3 + a][t];
+      }
+    };
+    add_fluid(0, std::min(self, n));
+    if (self < n) add_fluid(self + 1, n);
+
     if (walls) {
-      for_each_pair(box, sys.fw(), i, xi, xw, [&](const Pair<D>& q) {
-        const auto j = static_cast<std::size_t>(q.j);
-        const double Fr = kern.F(q.r);
-        common(q, mw[j], rhow[j], 1.0 / sigw[j], pw[j], load<D>(uw, j), load<D>(ugw, j), Fr * q.xij, Fr * q.r2);
+      const NeighborList& fw = sys.fw();
+      n = row_length(fw, i);
+      rs.ensure(n, kFields);
+      for (int k = 0; k < kFields; ++k) F[k] = rs.field(k);
+      row_simd(box, fw, i, xi, xw, [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+        const double Fr = kern.F(r);
+        common(t, Fp, Fr * x0, Fr * x1, Fr * x2, r2, Fr, mw[j], rhow[j], 1.0 / sigw[j], pw[j], uw[0][j], uw[1][j],
+               uw[D - 1][j], ugw[0][j], ugw[1][j], ugw[D - 1][j]);
       });
+      for (std::size_t t = 0; t < n; ++t) {
+        for (int a = 0; a < D; ++a) {
+          acc[a] += Fp[kT1 + a][t];
+          acc[a] += Fp[kT2 + a][t];
+          acch[a] += Fp[kB + a][t];
+        }
+        if (edac) dpdt += Fp[kDp][t];
+      }
     }
-    store<D>(au, i, acc + P.g);
-    store<D>(ah, i, acch);
+    for (int a = 0; a < D; ++a) {
+      au[a][i] = acc[a] + P.g[a];
+      ah[a][i] = acch[a];
+    }
     if (ap) ap[i] = dpdt;
   });
 }
