@@ -77,137 +77,161 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
   const double* sigw = walls ? w.data("sigma") : sig;
   const double c2 = P.c0 * P.c0;
 
-  // One row at a time: the terms of every entry in one vectorised loop (the arithmetic of the
-  // equations/*.hpp functions, written out so that it vectorises, with the same operations in the
-  // same order), then the sums in row order, each term added separately exactly as the per-pair
-  // fold `acc += a; acc += b; ...` does. Results are bitwise those of that fold.
-  constexpr int kT1 = 0, kT2 = D, kT3 = 2 * D, kB = 3 * D, kDp = 4 * D, kFields = 4 * D + 1;
+  // Per-source factors, once per particle rather than once per pair: V_j^2 = (1/sigma_j)^2 and
+  // m_j/rho_j, for the fluid and the walls.
+  const std::size_t nf = f.size(), nw = walls ? w.size() : 0;
+  double* V2f = sys.work(0, nf).data();
+  double* mrf = sys.work(1, nf).data();
+  double* V2w = sys.work(2, nw).data();
+  double* mrw = sys.work(3, nw).data();
+
+  // One row at a time: every entry's terms in one vectorised loop, then the sums in row order.
+  // The equations are those of equations/*.hpp, evaluated with the divisions of each pair
+  // replaced by three reciprocals (1/r in the kernel gradient, 1/(rho_i + rho_j), 1/(r^2 + eta2))
+  // and per-particle factors (1/m_i, V_j^2, m_j/rho_j); the inter-particle averaged viscosity
+  // 2 mu_i mu_j/(mu_i + mu_j) is written 2 nu rho_i rho_j/(rho_i + rho_j). This changes results at
+  // the round-off level only (tests/unit/test_rates.py checks them against a direct NumPy
+  // evaluation of the formulas). Each entry contributes one term per component to each sum, and
+  // the sums are formed in row order, so results do not depend on the thread count.
+  constexpr int kA = 0, kB = D, kDp = 2 * D, kFields = 2 * D + 1;
   const double nu = P.nu, eta2 = P.eta2, pb = P.pb, nu_e = P.nu_edac;
   const bool edac = P.edac;
-  for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
-    const Vec<D> xi = load<D>(xf, i), ui = load<D>(uf, i);
-    const double mi = m[i], rhoi = rho[i], pi = p[i], Vi = 1.0 / sig[i];
-    const double pa = pavg ? pavg[i] : 0.0;
-    const Mat<D> Ai = eq::artificial_stress<D>(rhoi, ui, load<D>(uh, i));
-    // Scalars, not the matrix: a matrix read inside the row loop keeps GCC from vectorising it.
-    const double A00 = Ai(0, 0), A01 = Ai(0, 1), A10 = Ai(1, 0), A11 = Ai(1, 1);
-    const double A02 = Ai(0, D - 1), A12 = Ai(1, D - 1), A20 = Ai(D - 1, 0), A21 = Ai(D - 1, 1), A22 = Ai(D - 1, D - 1);
-    (void)A02, (void)A12, (void)A20, (void)A21, (void)A22;
-    const double ui0 = ui[0], ui1 = ui[1], ui2 = ui[D - 1];
-    const double Vi2 = Vi * Vi, mui = rhoi * nu, pia = pi - pa;
-    std::array<double, D> acc{}, acch{};
-    double dpdt = 0.0;
+  const std::array<double, D> gvec = [&] {
+    std::array<double, D> g{};
+    for (int a = 0; a < D; ++a) g[a] = P.g[a];
+    return g;
+  }();
+  const NeighborList& ff = sys.ff();
+  const NeighborList& fw = sys.fw();
 
-    // Terms shared by fluid and wall sources: pressure (t1), viscosity (t2), background pressure
-    // (b), pressure rate (dp). uj enters the divergence, uv the viscous term.
-    auto common = [&](std::size_t t, double* const* F, double g0, double g1, double g2, double r2, double Fr,
-                      double mj, double rhoj, double Vj, double pj, double uj0, double uj1, double uj2, double uv0,
-                      double uv1, double uv2) EDACSPH_INLINE {
-      const double X = Vi2 + Vj * Vj;
-      const double pij = (rhoj * pia + rhoi * (pj - pa)) / (rhoi + rhoj);
-      const double sp = -X * pij / mi;
-      const double Fij = Fr * r2;
-      const double muj = rhoj * nu;
-      const double etaij = 2.0 * mui * muj / (mui + muj);
-      const double sv = X * etaij * Fij / (mi * (r2 + eta2));
-      const double bg = -pb * X / mi;
-      F[kT1][t] = sp * g0;
-      F[kT1 + 1][t] = sp * g1;
-      F[kT2][t] = sv * (ui0 - uv0);
-      F[kT2 + 1][t] = sv * (ui1 - uv1);
-      F[kB][t] = bg * g0;
-      F[kB + 1][t] = bg * g1;
-      if constexpr (D == 3) {
-        F[kT1 + 2][t] = sp * g2;
-        F[kT2 + 2][t] = sv * (ui2 - uv2);
-        F[kB + 2][t] = bg * g2;
-      }
-      // Dot products pair as Eigen's: a0 b0 + a1 b1 in 2D, a0 b0 + (a1 b1 + a2 b2) in 3D.
-      const double udg = D == 2 ? (ui0 - uj0) * g0 + (ui1 - uj1) * g1
-                                : (ui0 - uj0) * g0 + ((ui1 - uj1) * g1 + (ui2 - uj2) * g2);
-      const double div = rhoi / rhoj * c2 * mj * udg;
-      const double etae = 2.0 * nu_e * rhoi * rhoj / (rhoi + rhoj);
-      const double diff = X / mi * etae * (pi - pj) * Fij / (r2 + eta2);
-      F[kDp][t] = div + diff;
-      (void)g2;
-      (void)uj2;
-      (void)uv2;
-    };
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t jj = 0; jj < static_cast<std::int64_t>(nf); ++jj) {
+      const auto j = static_cast<std::size_t>(jj);
+      const double V = 1.0 / sig[j];
+      V2f[j] = V * V;
+      mrf[j] = m[j] / rho[j];
+    }
+#pragma omp for schedule(static)
+    for (std::int64_t jj = 0; jj < static_cast<std::int64_t>(nw); ++jj) {
+      const auto j = static_cast<std::size_t>(jj);
+      const double V = 1.0 / sigw[j];
+      V2w[j] = V * V;
+      mrw[j] = mw[j] / rhow[j];
+    }
+    RowScratch& rs = thread_row_scratch();
+#pragma omp for schedule(static)
+    for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      const Vec<D> xi = load<D>(xf, i);
+      const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
+      const double rhoi = rho[i], pi = p[i], Vi = 1.0 / sig[i];
+      const double pa = pavg ? pavg[i] : 0.0;
+      const double inv_mi = 1.0 / m[i];
+      // A_i = rho_i u_i (x) (uhat_i - u_i), as scalars (a matrix read in the loop stops GCC
+      // from vectorising it).
+      const double rui0 = rhoi * ui0, rui1 = rhoi * ui1, rui2 = rhoi * ui2;
+      const double wi0 = uh[0][i] - ui0, wi1 = uh[1][i] - ui1, wi2 = uh[D - 1][i] - ui2;
+      const double A00 = rui0 * wi0, A01 = rui0 * wi1, A10 = rui1 * wi0, A11 = rui1 * wi1;
+      const double A02 = rui0 * wi2, A12 = rui1 * wi2, A20 = rui2 * wi0, A21 = rui2 * wi1, A22 = rui2 * wi2;
+      (void)A02, (void)A12, (void)A20, (void)A21, (void)A22;
+      const double Vi2 = Vi * Vi, pia = pi - pa;
+      const double kvisc = 2.0 * nu * rhoi, kdiff = 2.0 * nu_e * rhoi, kdiv = rhoi * c2;
 
-    // Fluid sources.
-    const NeighborList& ff = sys.ff();
-    std::size_t n = row_length(ff, i);
-    rs.ensure(n, kFields);
-    std::array<double*, kFields> F{};
-    for (int k = 0; k < kFields; ++k) F[k] = rs.field(k);
-    double* const* Fp = F.data();
-    row_simd(box, ff, i, xi, xf, [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
-      const double Fr = kern.F(r);
-      const double g0 = Fr * x0, g1 = Fr * x1, g2 = Fr * x2;
-      const double Vj = 1.0 / sig[j];
-      const double rhoj = rho[j];
-      const double uj0 = uf[0][j], uj1 = uf[1][j], uj2 = uf[D - 1][j];
-      common(t, Fp, g0, g1, g2, r2, Fr, m[j], rhoj, Vj, p[j], uj0, uj1, uj2, uj0, uj1, uj2);
-      // Artificial stress (fluid sources only): (V_i^2 + V_j^2)/m_i * 0.5 * (A_i + A_j) grad W,
-      // A_j = rho_j u_j (x) (uhat_j - u_j). (Eigen folds the scalar into the matrix of that
-      // product: the terms are (c M_ab) g_b, summed over b in order, as here.)
-      const double c = (Vi2 + Vj * Vj) / mi * 0.5;
-      const double ru0 = rhoj * uj0, ru1 = rhoj * uj1, ru2 = rhoj * uj2;
-      const double w0 = uh[0][j] - uj0, w1 = uh[1][j] - uj1, w2 = uh[D - 1][j] - uj2;
-      if constexpr (D == 2) {
-        Fp[kT3][t] = c * (A00 + ru0 * w0) * g0 + c * (A01 + ru0 * w1) * g1;
-        Fp[kT3 + 1][t] = c * (A10 + ru1 * w0) * g0 + c * (A11 + ru1 * w1) * g1;
-      } else {
-        Fp[kT3][t] = c * (A00 + ru0 * w0) * g0 + (c * (A01 + ru0 * w1) * g1 + c * (A02 + ru0 * w2) * g2);
-        Fp[kT3 + 1][t] =
-            c * (A10 + ru1 * w0) * g0 + (c * (A11 + ru1 * w1) * g1 + c * (A12 + ru1 * w2) * g2);
-        Fp[kT3 + 2][t] =
-            c * (A20 + ru2 * w0) * g0 + (c * (A21 + ru2 * w1) * g1 + c * (A22 + ru2 * w2) * g2);
-      }
-      (void)ru2;
-      (void)w2;
-    });
-    // Sums in row order, skipping the particle itself (no self term in any rate).
-    const std::size_t self = find_in_row(ff.indices.data() + ff.offsets[i], n, static_cast<PIndex>(i));
-    auto add_fluid = [&](std::size_t t0, std::size_t t1) {
-      for (std::size_t t = t0; t < t1; ++t) {
-        for (int a = 0; a < D; ++a) {
-          acc[a] += Fp[kT1 + a][t];
-          acc[a] += Fp[kT2 + a][t];
-          acch[a] += Fp[kB + a][t];
+      // Terms shared by fluid and wall sources into fields A (momentum), B (transport velocity)
+      // and Dp (pressure rate); uj enters the divergence, uv the viscous term. Returns X/m_i.
+      auto common = [&](std::size_t t, double* const* F, double g0, double g1, double g2, double r2, double Fr,
+                        double mrj, double rhoj, double V2j, double pj, double uj0, double uj1, double uj2,
+                        double uv0, double uv1, double uv2) EDACSPH_INLINE {
+        const double Xm = (Vi2 + V2j) * inv_mi;
+        const double irs = 1.0 / (rhoi + rhoj);
+        const double ir2 = 1.0 / (r2 + eta2);
+        const double sp = -Xm * ((rhoj * pia + rhoi * (pj - pa)) * irs);
+        const double Fij = Fr * r2;
+        const double rr = rhoj * irs;  // rho_j/(rho_i + rho_j)
+        const double sv = Xm * (kvisc * rr) * Fij * ir2;
+        const double bg = -pb * Xm;
+        F[kA][t] = sp * g0 + sv * (ui0 - uv0);
+        F[kA + 1][t] = sp * g1 + sv * (ui1 - uv1);
+        F[kB][t] = bg * g0;
+        F[kB + 1][t] = bg * g1;
+        if constexpr (D == 3) {
+          F[kA + 2][t] = sp * g2 + sv * (ui2 - uv2);
+          F[kB + 2][t] = bg * g2;
         }
-        if (edac) dpdt += Fp[kDp][t];
-        for (int a = 0; a < D; ++a) acc[a] += Fp[kT3 + a][t];
-      }
-    };
-    add_fluid(0, std::min(self, n));
-    if (self < n) add_fluid(self + 1, n);
+        const double udg = (ui0 - uj0) * g0 + (ui1 - uj1) * g1 + (D == 3 ? (ui2 - uj2) * g2 : 0.0);
+        const double div = kdiv * mrj * udg;
+        const double diff = Xm * (kdiff * rr) * (pi - pj) * Fij * ir2;
+        F[kDp][t] = div + diff;
+        (void)g2, (void)uj2, (void)uv2;
+        return Xm;
+      };
 
-    if (walls) {
-      const NeighborList& fw = sys.fw();
-      n = row_length(fw, i);
+      std::array<double, D> acc{}, acch{};
+      double dpdt = 0.0;
+      auto add = [&](double* const* F, std::size_t t0, std::size_t t1) {
+        for (std::size_t t = t0; t < t1; ++t) {
+          for (int a = 0; a < D; ++a) {
+            acc[a] += F[kA + a][t];
+            acch[a] += F[kB + a][t];
+          }
+          dpdt += F[kDp][t];
+        }
+      };
+
+      // Fluid sources, with the artificial stress (V_i^2 + V_j^2)/m_i * 0.5 * (A_i + A_j) grad W,
+      // A_j = rho_j u_j (x) (uhat_j - u_j).
+      std::size_t n = row_length(ff, i);
       rs.ensure(n, kFields);
-      for (int k = 0; k < kFields; ++k) F[k] = rs.field(k);
-      row_simd(box, fw, i, xi, xw, [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
-        const double Fr = kern.F(r);
-        common(t, Fp, Fr * x0, Fr * x1, Fr * x2, r2, Fr, mw[j], rhow[j], 1.0 / sigw[j], pw[j], uw[0][j], uw[1][j],
-               uw[D - 1][j], ugw[0][j], ugw[1][j], ugw[D - 1][j]);
-      });
-      for (std::size_t t = 0; t < n; ++t) {
-        for (int a = 0; a < D; ++a) {
-          acc[a] += Fp[kT1 + a][t];
-          acc[a] += Fp[kT2 + a][t];
-          acch[a] += Fp[kB + a][t];
-        }
-        if (edac) dpdt += Fp[kDp][t];
+      std::array<double*, kFields> Fa{};
+      for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
+      double* const* F = Fa.data();
+      row_simd(box, ff, i, xi, xf,
+               [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+                 const double Fr = kern.F(r);
+                 const double g0 = Fr * x0, g1 = Fr * x1, g2 = Fr * x2;
+                 const double rhoj = rho[j];
+                 const double uj0 = uf[0][j], uj1 = uf[1][j], uj2 = uf[D - 1][j];
+                 const double Xm = common(t, F, g0, g1, g2, r2, Fr, mrf[j], rhoj, V2f[j], p[j], uj0, uj1, uj2, uj0,
+                                          uj1, uj2);
+                 const double c = 0.5 * Xm;
+                 const double ru0 = rhoj * uj0, ru1 = rhoj * uj1, ru2 = rhoj * uj2;
+                 const double w0 = uh[0][j] - uj0, w1 = uh[1][j] - uj1, w2 = uh[D - 1][j] - uj2;
+                 if constexpr (D == 2) {
+                   F[kA][t] += c * ((A00 + ru0 * w0) * g0 + (A01 + ru0 * w1) * g1);
+                   F[kA + 1][t] += c * ((A10 + ru1 * w0) * g0 + (A11 + ru1 * w1) * g1);
+                 } else {
+                   F[kA][t] += c * ((A00 + ru0 * w0) * g0 + (A01 + ru0 * w1) * g1 + (A02 + ru0 * w2) * g2);
+                   F[kA + 1][t] += c * ((A10 + ru1 * w0) * g0 + (A11 + ru1 * w1) * g1 + (A12 + ru1 * w2) * g2);
+                   F[kA + 2][t] += c * ((A20 + ru2 * w0) * g0 + (A21 + ru2 * w1) * g1 + (A22 + ru2 * w2) * g2);
+                 }
+                 (void)ru2, (void)w2;
+               });
+      // No self term in any rate: the row is summed around the particle itself.
+      const std::size_t self = find_in_row(ff.indices.data() + ff.offsets[i], n, static_cast<PIndex>(i));
+      add(F, 0, std::min(self, n));
+      if (self < n) add(F, self + 1, n);
+
+      if (walls) {
+        n = row_length(fw, i);
+        rs.ensure(n, kFields);
+        for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
+        row_simd(box, fw, i, xi, xw,
+                 [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+                   const double Fr = kern.F(r);
+                   common(t, F, Fr * x0, Fr * x1, Fr * x2, r2, Fr, mrw[j], rhow[j], V2w[j], pw[j], uw[0][j], uw[1][j],
+                          uw[D - 1][j], ugw[0][j], ugw[1][j], ugw[D - 1][j]);
+                 });
+        add(F, 0, n);
       }
+      for (int a = 0; a < D; ++a) {
+        au[a][i] = acc[a] + gvec[a];
+        ah[a][i] = acch[a];
+      }
+      if (edac) ap[i] = dpdt;
     }
-    for (int a = 0; a < D; ++a) {
-      au[a][i] = acc[a] + P.g[a];
-      ah[a][i] = acch[a];
-    }
-    if (ap) ap[i] = dpdt;
-  });
+  }
 }
 
 }  // namespace edacsph

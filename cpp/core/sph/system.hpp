@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "../cell_list.hpp"
 #include "../kernels.hpp"
@@ -94,9 +95,17 @@ class System {
       build_query_list(wcells_, fluid_->cpositions(), fluid_->size(), fw_);
       build_query_list(fcells_, wall_->cpositions(), wall_->size(), wf_);
     } else {
-      fw_ = NeighborList{};
+      fw_.indices.clear();  // empty rows; keeps the buffers (no allocation per step)
       fw_.offsets.assign(fluid_->size() + 1, 0);
     }
+  }
+
+  // Per-particle work arrays of the stages (e.g. 1/sigma of every source), kept here so that a
+  // stage allocates nothing in a steady state. Array k is resized to n; call outside parallel code.
+  std::vector<double>& work(std::size_t k, std::size_t n) {
+    if (work_.size() <= k) work_.resize(k + 1);
+    work_[k].resize(n);
+    return work_[k];
   }
 
   // Wall particles moved or were replaced: rebuild their lists at the next update.
@@ -167,6 +176,7 @@ class System {
   CellList<D> fcells_, wcells_;
   NeighborList ff_, fw_, wf_, ww_;
   bool walls_built_ = false;
+  std::vector<std::vector<double>> work_;
 };
 
 }  // namespace edacsph
