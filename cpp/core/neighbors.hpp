@@ -10,6 +10,10 @@
 #include <memory>
 #include <vector>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #include "cell_list.hpp"
 #include "parallel.hpp"
 
@@ -131,6 +135,25 @@ void gather_candidates(const CellList<D>& cells, const Stencil& st, Candidates& 
   c.n = total;
 }
 
+// out <- the id[t] with keep[t] != 0, in order; returns how many. out must have room for n.
+inline std::size_t compact(const PIndex* id, const std::int32_t* keep, std::size_t n, PIndex* out) {
+  std::size_t m = 0, t = 0;
+#if defined(__AVX512F__)
+  // 16 candidates per step: a mask from the flags, the kept ids stored contiguously.
+  for (; t + 16 <= n; t += 16) {
+    const __m512i k = _mm512_loadu_si512(keep + t);
+    const __mmask16 mk = _mm512_test_epi32_mask(k, k);
+    _mm512_mask_compressstoreu_epi32(out + m, mk, _mm512_loadu_si512(id + t));
+    m += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mk)));
+  }
+#endif
+  for (; t < n; ++t) {  // branch-free
+    out[m] = id[t];
+    m += static_cast<std::size_t>(keep[t]);
+  }
+  return m;
+}
+
 // Append to `out` the indices of the candidates within the radius of xi (strictly), in candidate
 // order; with EXCL, also drop the candidate whose index is `self`. Returns how many were kept.
 // The distance is computed exactly as CellList::distance2 (minimum image on the axes in IMG), so
@@ -157,12 +180,7 @@ std::size_t select_within(Candidates& c, const std::array<double, D>& xi, const 
     if constexpr (EXCL) ok = ok && id[t] != self;
     keep[t] = ok ? 1 : 0;
   }
-  std::size_t m = 0;
-  for (std::size_t t = 0; t < n; ++t) {  // branch-free compaction
-    out[m] = id[t];
-    m += static_cast<std::size_t>(keep[t]);
-  }
-  return m;
+  return compact(id, keep, n, out);
 }
 
 template <int D, bool EXCL>
