@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "../cell_list.hpp"
 #include "../kernels.hpp"
@@ -94,9 +95,17 @@ class System {
       build_query_list(wcells_, fluid_->cpositions(), fluid_->size(), fw_);
       build_query_list(fcells_, wall_->cpositions(), wall_->size(), wf_);
     } else {
-      fw_ = NeighborList{};
+      fw_.indices.clear();  // empty rows; keeps the buffers (no allocation per step)
       fw_.offsets.assign(fluid_->size() + 1, 0);
     }
+  }
+
+  // Per-particle work arrays of the stages (e.g. 1/sigma of every source), kept here so that a
+  // stage allocates nothing in a steady state. Array k is resized to n; call outside parallel code.
+  std::vector<double>& work(std::size_t k, std::size_t n) {
+    if (work_.size() <= k) work_.resize(k + 1);
+    work_[k].resize(n);
+    return work_[k];
   }
 
   // Wall particles moved or were replaced: rebuild their lists at the next update.
@@ -113,21 +122,19 @@ class System {
     const double* m = f.data("m");
     const bool walls = has_wall();
     const auto xw = walls ? wall_->cpositions() : xf;
-    for_each_particle(f.size(), [&](std::size_t i) {
+    for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
       const Vec<D> xi = load<D>(xf, i);
-      double s = 0.0;
-      for_each_pair(box_, ff_, i, xi, xf, [&](const Pair<D>& q) { s += kern.W(q.r); });
-      if (walls) for_each_pair(box_, fw_, i, xi, xw, [&](const Pair<D>& q) { s += kern.W(q.r); });
+      double s = row_kernel_sum(box_, ff_, i, xi, xf, kern, rs, 0.0);
+      if (walls) s = row_kernel_sum(box_, fw_, i, xi, xw, kern, rs, s);
       sig[i] = s;
       if (rho) rho[i] = m[i] * s;
     });
     if (!walls || !wall_sigma) return;
     double* sw = wall_->data("sigma");
-    for_each_particle(wall_->size(), [&](std::size_t w) {
+    for_each_particle_rows(wall_->size(), [&](std::size_t w, RowScratch& rs) {
       const Vec<D> xi = load<D>(xw, w);
-      double s = 0.0;
-      for_each_pair(box_, wf_, w, xi, xf, [&](const Pair<D>& q) { s += kern.W(q.r); });
-      for_each_pair(box_, ww_, w, xi, xw, [&](const Pair<D>& q) { s += kern.W(q.r); });
+      double s = row_kernel_sum(box_, wf_, w, xi, xf, kern, rs, 0.0);
+      s = row_kernel_sum(box_, ww_, w, xi, xw, kern, rs, s);
       sw[w] = s;
     });
   }
@@ -169,6 +176,7 @@ class System {
   CellList<D> fcells_, wcells_;
   NeighborList ff_, fw_, wf_, ww_;
   bool walls_built_ = false;
+  std::vector<std::vector<double>> work_;
 };
 
 }  // namespace edacsph
