@@ -49,7 +49,9 @@ def time_stages(sim: edacsph.Simulation, nsteps: int) -> dict[str, float]:
         "number_density": lambda: s.number_density(True),
         "wall_bc": lambda: s.wall_bc(p["g"], False),
         "average_pressure": lambda: s.average_pressure(),
-        "tv_rates": lambda: s.tv_rates(p["c0"], p["nu"], p["nu_edac"], p["eta2"], p["pb"], True, True, p["g"]),
+        "tv_rates": lambda: s.tv_rates(
+            p["c0"], p["nu"], p["nu_edac"], p["eta2"], p["pb"], True, True, p["g"]
+        ),
         "correct": lambda: s.pec_tv_step(dt, sc, False),
     }
     times: dict[str, list[float]] = {k: [] for k in stages}
@@ -62,7 +64,9 @@ def time_stages(sim: edacsph.Simulation, nsteps: int) -> dict[str, float]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--nx", type=int, nargs="+", default=[50, 100, 200])
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--blocks", type=int, default=7, help="timed blocks per point (median taken)")
@@ -90,23 +94,38 @@ def main() -> None:
                 blocks.append(time_steps(sim, nsteps, k) / nsteps)
                 k += nsteps
             t = float(np.median(blocks))
-            row = dict(nx=nx, n=n, threads=threads, steps_per_block=nsteps, seconds_per_step=t,
-                       ns_per_particle_step=1e9 * t / n, mparticle_steps_per_s=n / t / 1e6,
-                       block_seconds_per_step=blocks)
+            row = dict(
+                nx=nx,
+                n=n,
+                threads=threads,
+                steps_per_block=nsteps,
+                seconds_per_step=t,
+                ns_per_particle_step=1e9 * t / n,
+                mparticle_steps_per_s=n / t / 1e6,
+                block_seconds_per_step=blocks,
+            )
             if args.stages:
                 row["stages_seconds"] = time_stages(sim, max(5, nsteps))
             rows.append(row)
-            print(f"{nx:>5} {n:>8} {threads:>7} {nsteps:>9} {1e3 * t:>9.3f} {row['ns_per_particle_step']:>10.1f} "
-                  f"{row['mparticle_steps_per_s']:>10.3f}")
+            print(
+                f"{nx:>5} {n:>8} {threads:>7} {nsteps:>9} {1e3 * t:>9.3f} {row['ns_per_particle_step']:>10.1f} "
+                f"{row['mparticle_steps_per_s']:>10.3f}"
+            )
             if args.stages:
                 st = row["stages_seconds"]
-                print("        stages (ms): " + "  ".join(f"{k2} {1e3 * v:.3f}" for k2, v in st.items()))
+                print(
+                    "        stages (ms): "
+                    + "  ".join(f"{k2} {1e3 * v:.3f}" for k2, v in st.items())
+                )
     # Thread scaling at each N.
     print(f"\n{'N':>8} " + " ".join(f"{'x' + str(t) + ' thr':>9}" for t in args.threads))
     for nx in args.nx:
         sel = {r["threads"]: r for r in rows if r["nx"] == nx}
         base = sel[args.threads[0]]["seconds_per_step"]
-        print(f"{sel[args.threads[0]]['n']:>8} " + " ".join(f"{base / sel[t]['seconds_per_step']:>9.2f}" for t in args.threads))
+        print(
+            f"{sel[args.threads[0]]['n']:>8} "
+            + " ".join(f"{base / sel[t]['seconds_per_step']:>9.2f}" for t in args.threads)
+        )
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(dict(case="taylor_green", scheme="edac-tv", rows=rows), fh, indent=1)

@@ -521,6 +521,14 @@ CATALOGUE: list[Entry] = [
         ValueError,
         "alpha",
     ),
+    E(
+        "run-av-alpha",
+        "Simulation",
+        "negative EDAC artificial viscosity",
+        _sim(scheme="edac", av_alpha=-0.1),
+        ValueError,
+        "av_alpha must be a non-negative",
+    ),
     E("run-hdx", "Simulation", "h/dx = 0", _sim(hdx=0.0), ValueError, "hdx"),
     E(
         "run-c0",
@@ -698,6 +706,12 @@ CLI_CATALOGUE = [
     ("cli-re", ["run", "taylor_green", "--re", "nan"], 2, "expected a positive finite number"),
     ("cli-pfreq", ["run", "taylor_green", "--pfreq", "0"], 2, "expected a positive integer"),
     ("cli-flag", ["run", "poiseuille", "--perturb", "0.1"], 2, "has no option --perturb"),
+    (
+        "cli-av-alpha",
+        ["run", "taylor_green", "--scheme", "tvf", "--av-alpha", "0.1"],
+        2,
+        "has no option --av-alpha",
+    ),
     ("cli-kernel", ["run", "taylor_green", "--kernel", "gauss"], 2, "unknown kernel 'gauss'"),
     ("cli-nocommand", [], 2, "argument command"),
     ("cli-unknownflag", ["run", "taylor_green", "--colour", "red"], 2, "unrecognized arguments"),

@@ -66,8 +66,12 @@ void export_system(py::module_& m, const char* name) {
           py::arg("g"), py::arg("clamp_p"), release())
       .def(
           "edac_rates",
-          [](S& s, double c0, double nu, double nu_edac, double eta2, bool journal, const std::vector<double>& g) {
+          [](S& s, double c0, double nu, double nu_edac, double eta2, bool journal, const std::vector<double>& g,
+             double alpha_av, bool wall_pushes_only) {
             EdacParams<D> P;
+            P.h = s.h();
+            P.alpha_av = alpha_av;
+            P.wall_pushes_only = wall_pushes_only;
             P.c0 = c0;
             P.nu = nu;
             P.nu_edac = nu_edac;
@@ -76,7 +80,8 @@ void export_system(py::module_& m, const char* name) {
             P.g = to_vec<D>(g, "g");
             with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { edac_rates(s, k, P); });
           },
-          py::arg("c0"), py::arg("nu"), py::arg("nu_edac"), py::arg("eta2"), py::arg("journal"), py::arg("g"), release())
+          py::arg("c0"), py::arg("nu"), py::arg("nu_edac"), py::arg("eta2"), py::arg("journal"), py::arg("g"),
+          py::arg("alpha_av") = 0.0, py::arg("wall_pushes_only") = false, release())
       .def(
           "linear_eos",
           [](S& s, double rho0, double p0) {
@@ -92,6 +97,21 @@ void export_system(py::module_& m, const char* name) {
           },
           py::arg("rho0"), py::arg("p0"), release(), "Wall rho = rho0 (p/p0 + 1), after wall_bc (TVF).")
       .def("average_pressure", [](S& s) { average_pressure(s); }, release())
+      .def(
+          "round_to_single",
+          [](S& s, const std::vector<std::string>& names) {
+            auto& f = s.fluid();
+            for (const auto& n : names) {
+              if (!f.has(n)) throw std::invalid_argument("round_to_single: fluid has no property '" + n + "'");
+            }
+            for (const auto& n : names) {
+              double* v = f.data(n);
+              for_each_particle(f.size(), [&](std::size_t i) { v[i] = static_cast<double>(static_cast<float>(v[i])); });
+            }
+          },
+          py::arg("names"),
+          "Round the named fluid properties to the nearest float32 value, in place (the stored "
+          "rates, so that a snapshot holds them exactly in single precision).")
       .def(
           "tv_rates",
           [](S& s, double c0, double nu, double nu_edac, double eta2, double pb, bool subtract_average, bool edac,

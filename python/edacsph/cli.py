@@ -71,6 +71,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--hdx", type=_positive_float, help="h/dx")
     run.add_argument("--c0", type=_positive_float, help="artificial sound speed (default 10 U)")
     run.add_argument("--alpha", type=_nonneg_float, help="EDAC alpha (nu_edac = alpha h c0/8)")
+    run.add_argument(
+        "--av-alpha",
+        type=_nonneg_float,
+        help="EDAC: Monaghan artificial viscosity in the momentum equation (0 = off)",
+    )
     run.add_argument("--form", choices=["journal", "seed"], help="EDAC form")
     run.add_argument("--perturb", type=_nonneg_float, help="random lattice perturbation / dx")
     run.add_argument(
@@ -127,14 +132,22 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _scheme_options(args: argparse.Namespace, scheme_cls: Any) -> dict[str, Any]:
-    wanted = dict(kernel=args.kernel, hdx=args.hdx, c0=args.c0, alpha=args.alpha, form=args.form)
+    wanted = dict(
+        kernel=args.kernel,
+        hdx=args.hdx,
+        c0=args.c0,
+        alpha=args.alpha,
+        form=args.form,
+        av_alpha=args.av_alpha,
+    )
     accepted = inspect.signature(scheme_cls.__init__).parameters
     out = {}
     for k, v in wanted.items():
         if v is None:
             continue
         if k not in accepted:
-            raise ValueError(f"scheme {scheme_cls.name!r} has no option --{k}")
+            flag = k.replace("_", "-")
+            raise ValueError(f"scheme {scheme_cls.name!r} has no option --{flag}")
         out[k] = v
     return out
 
@@ -242,11 +255,12 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         )
     fixed = [
         f
-        for f in ("nx", "re", "dt", "kernel", "hdx", "c0", "alpha", "form", "perturb")
+        for f in ("nx", "re", "dt", "kernel", "hdx", "c0", "alpha", "av_alpha", "form", "perturb")
         if getattr(args, f) is not None
     ]
     if fixed:
-        raise ValueError(f"--{fixed[0]} cannot change on restart (the snapshot fixes it)")
+        flag = fixed[0].replace("_", "-")
+        raise ValueError(f"--{flag} cannot change on restart (the snapshot fixes it)")
     tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
     outdir = args.directory or f"{case.NAME}_output"
     sim = Simulation.restart(

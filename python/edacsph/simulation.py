@@ -147,6 +147,7 @@ class Simulation:
         if _restart is None:
             self._check_not_in_walls()
         self.system = self._build_system()
+        self._stored_rates = self.scheme.stored_rates(scene.dim)
         self.info = RunInfo(dt=self.dt)
         if self.output_dir is not None:
             self._prepare_output()
@@ -154,6 +155,7 @@ class Simulation:
             self.scheme.init_state(scene)
             self.system.update_neighbors(True)
             self.scheme.evaluate(self.system, self.t)
+            self._round_rates()
         else:
             # The snapshot holds the rates of the last evaluation: continue with them, unchanged,
             # so that the run reaches the same bits as one never interrupted.
@@ -191,6 +193,8 @@ class Simulation:
         for name, props in snap["arrays"].items():
             pa = ParticleArray(name, dim=int(snap["dim"]), n=len(next(iter(props.values()))))
             for prop, values in props.items():
+                if prop == "h":  # a constant written for readers; the run takes h from params
+                    continue
                 pa.add_property(prop, values)
             arrays[name] = pa
         if "fluid" not in arrays:
@@ -219,6 +223,13 @@ class Simulation:
         )
 
     # -- set-up --------------------------------------------------------------------------------
+    def _round_rates(self) -> None:
+        """The rates carried to the next step are kept in single precision (each step uses its own
+        fresh rates at full precision; only the next predictor sees the rounded ones, a change of
+        1e-8 relative in an O(dt) term). A snapshot then holds them exactly in float32: an exact
+        restart costs 4 bytes per rate instead of 8."""
+        self.system.round_to_single(self._stored_rates)
+
     def _allocate(self) -> None:
         dim = self.scene.dim
         for name, val in self.scheme.fluid_properties(dim).items():
@@ -311,13 +322,14 @@ class Simulation:
                 case=sc.case,
                 params=self.all_params(),
                 arrays=sc.arrays(),
+                constants=dict(h=float(self.params["h"])) if self.output_fields is None else None,
                 extra_attrs=dict(
                     lo=np.asarray(sc.lo),
                     hi=np.asarray(sc.hi),
                     periodic=np.asarray(sc.periodic, dtype=np.int8),
                 ),
                 fields=(
-                    self.scheme.restart_fields(sc.dim)
+                    self.scheme.snapshot_layout(sc.dim)
                     if self.output_fields is None
                     else self.output_fields
                 ),
@@ -381,6 +393,7 @@ class Simulation:
                 reorder = self.step_count % self.reorder_every == 0
                 try:
                     self.scheme.step(self.system, dt, self.t, reorder)
+                    self._round_rates()
                 except ValueError as exc:  # the core refused the state mid-step (NaN, escape)
                     raise BlowUpError(
                         f"blow-up at step {self.step_count + 1}, t = {self.t + dt:.6g}: fluid {exc}"

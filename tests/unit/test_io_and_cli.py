@@ -32,9 +32,18 @@ def test_snapshot_layout_contract(tmp_path):
         for key in ("nu", "rho0", "c0", "h", "dx", "U", "dt", "nu_edac"):
             assert key in params, key
         assert set(f.keys()) == {"fluid", "wall"}
-        for name in ("x", "y", "u", "v", "p", "rho", "m"):
-            assert f["fluid"][name].ndim == 1 and f["fluid"][name].dtype == np.float64
-            assert f["wall"][name].shape == (len(scene.wall),)
+        for name in ("x", "y", "u", "v", "p", "rho", "m", "h"):
+            for arr in ("fluid", "wall"):
+                assert f[arr][name].ndim == 1 and f[arr][name].shape == (len(scene.arrays()[arr]),)
+        # the state in float64; the carried rates exactly in float32; recomputed fields float32
+        for name in ("x", "y", "u", "v", "p", "m"):
+            assert f["fluid"][name].dtype == np.float64, name
+        for name in ("au", "av", "ap"):
+            assert f["fluid"][name].dtype == np.float32, name
+            np.testing.assert_array_equal(f["fluid"][name][:], scene.fluid[name])
+        assert f["fluid"]["rho"].dtype == np.float32  # journal form: a recomputed weight
+        assert f["wall"]["p"].dtype == np.float32  # the Adami pressure, recomputed
+        assert np.all(f["fluid"]["h"][:] == params["h"])
         np.testing.assert_array_equal(f["fluid"]["u"][:], scene.fluid.u)
     # No temporary files left behind.
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]

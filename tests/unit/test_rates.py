@@ -45,7 +45,9 @@ def row_sum(i, terms, n):
 
 def check(actual, ref, mag, what, rtol=1e-12):
     bad = np.abs(actual - ref) > rtol * mag + 1e-300
-    assert not bad.any(), f"{what}: {bad.sum()} values differ, worst {np.max(np.abs(actual - ref) / (mag + 1e-300))}"
+    assert not bad.any(), (
+        f"{what}: {bad.sum()} values differ, worst {np.max(np.abs(actual - ref) / (mag + 1e-300))}"
+    )
 
 
 def scene(case, **kw):
@@ -73,8 +75,9 @@ def randomise(sim, seed=7):
             w[c] = rng.uniform(-0.2, 0.2, len(w))
 
 
-@pytest.mark.parametrize("case,kernel", [("taylor_green", "quintic"), ("poiseuille", "cubic"),
-                                         ("couette", "wendland2")])
+@pytest.mark.parametrize(
+    "case,kernel", [("taylor_green", "quintic"), ("poiseuille", "cubic"), ("couette", "wendland2")]
+)
 def test_number_density_and_average_pressure(case, kernel):
     sim = edacsph.Simulation(scene(case), "edac-tv", tf=1.0, kernel=kernel)
     randomise(sim)
@@ -101,7 +104,9 @@ def test_number_density_and_average_pressure(case, kernel):
         np.add.at(cnt, i, 1.0)
     check(f["sigma"], sig, mag, "sigma")
     np.testing.assert_array_equal(f["rho"], f["m"] * f["sigma"])
-    np.testing.assert_allclose(f["pavg"], np.where(cnt > 0, psum / np.maximum(cnt, 1), 0.0), rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(
+        f["pavg"], np.where(cnt > 0, psum / np.maximum(cnt, 1), 0.0), rtol=1e-12, atol=1e-14
+    )
 
 
 def tv_reference(sim):
@@ -161,8 +166,9 @@ def tv_reference(sim):
     return (acc, accm), (ah, ahm), (dp, dpm)
 
 
-@pytest.mark.parametrize("case,kernel", [("taylor_green", "quintic"), ("poiseuille", "cubic"),
-                                         ("couette", "wendland4")])
+@pytest.mark.parametrize(
+    "case,kernel", [("taylor_green", "quintic"), ("poiseuille", "cubic"), ("couette", "wendland4")]
+)
 def test_tv_rates(case, kernel):
     sim = edacsph.Simulation(scene(case), "edac-tv", tf=1.0, kernel=kernel)
     s, P = sim.system, sim.params
@@ -211,7 +217,7 @@ def test_wall_bc(case, clamp):
     np.testing.assert_allclose(np.stack([w["ug"], w["vg"]], 1), ug, rtol=1e-12, atol=1e-12)
 
 
-def edac_reference(sim, journal):
+def edac_reference(sim, journal, av_alpha=0.0, pushes_only=False):
     P, sc, f = sim.params, sim.scene, sim.scene.fluid
     dim, n, h = sc.dim, len(f), P["h"]
     kern = sim.scheme.kernel
@@ -236,19 +242,28 @@ def edac_reference(sim, journal):
         Fij = Fr * r2
         mi, rhoi, pi = f["m"][i], f["rho"][i], f["p"][i]
         mj, rhoj, pj = src["m"][j], src["rho"][j], src["p"][j]
+        # a wall never pulls the fluid: its own negative pressure counts as zero in the gradient
+        pgrad = np.maximum(pi, 0.0) if pushes_only and src is not f else pi
         ui = uf[i]
         uj = np.stack([src[VEL[a]][j] for a in range(dim)], 1)
         uv = uj if src is f else np.stack([src[("ug", "vg", "wg")[a]][j] for a in range(dim)], 1)
         if journal:
             Vi, Vj = 1.0 / f["sigma"][i], 1.0 / src["sigma"][j]
             X = Vi**2 + Vj**2
-            sp = -X * (rhoj * pi + rhoi * pj) / (rhoi + rhoj) / mi
-            sv = X * (2 * rhoi * nu * rhoj * nu / (rhoi * nu + rhoj * nu)) * Fij / (mi * (r2 + eta2))
+            sp = -X * (rhoj * pgrad + rhoi * pj) / (rhoi + rhoj) / mi
+            sv = (
+                X * (2 * rhoi * nu * rhoj * nu / (rhoi * nu + rhoj * nu)) * Fij / (mi * (r2 + eta2))
+            )
             diff = X / mi * (2 * nue * rhoi * rhoj / (rhoi + rhoj)) * (pi - pj) * Fij / (r2 + eta2)
         else:
-            sp = -mj * (pi / rhoi**2 + pj / rhoj**2)
+            sp = -mj * (pgrad / rhoi**2 + pj / rhoj**2)
             sv = mj * (rhoi * nu + rhoj * nu) / (rhoi * rhoj) * Fij / (r2 + eta2)
             diff = 2 * mj / rhoj * nue * (pi - pj) * Fij / (r2 + eta2)
+        # Monaghan artificial viscosity with the prescribed wall velocity, approaching pairs only
+        uxij = np.sum((ui - uj) * xij, axis=1)
+        mu = h * uxij / (r2 + eta2)
+        pi_ij = np.where(uxij < 0, -av_alpha * P["c0"] * mu / (0.5 * (rhoi + rhoj)), 0.0)
+        sp = sp - mj * pi_ij
         for t in (sp[:, None] * gW, sv[:, None] * (ui - uv)):
             a_, b_ = row_sum(i, t, n)
             acc += a_
@@ -263,8 +278,16 @@ def edac_reference(sim, journal):
 
 
 @pytest.mark.parametrize("form", ["journal", "seed"])
-@pytest.mark.parametrize("case,kernel", [("taylor_green", "quintic"), ("poiseuille", "wendland2")])
-def test_edac_rates(case, kernel, form):
+@pytest.mark.parametrize(
+    "case,kernel,av_alpha,pushes_only",
+    [
+        ("taylor_green", "quintic", 0.0, False),
+        ("poiseuille", "wendland2", 0.0, False),
+        ("taylor_green", "cubic", 0.3, False),
+        ("poiseuille", "quintic", 0.2, True),
+    ],
+)
+def test_edac_rates(case, kernel, form, av_alpha, pushes_only):
     sim = edacsph.Simulation(scene(case), "edac", tf=1.0, kernel=kernel, form=form)
     s, P = sim.system, sim.params
     journal = form == "journal"
@@ -272,8 +295,10 @@ def test_edac_rates(case, kernel, form):
         s.number_density(True)
     randomise(sim)
     s.wall_bc(P["g"], False)
-    s.edac_rates(P["c0"], P["nu"], P["nu_edac"], P["eta2"], journal, P["g"])
-    (acc, accm), (dp, dpm) = edac_reference(sim, journal)
+    if pushes_only:  # negative fluid pressures next to the walls
+        sim.scene.fluid["p"] = sim.scene.fluid["p"] - 0.3
+    s.edac_rates(P["c0"], P["nu"], P["nu_edac"], P["eta2"], journal, P["g"], av_alpha, pushes_only)
+    (acc, accm), (dp, dpm) = edac_reference(sim, journal, av_alpha, pushes_only)
     f = sim.scene.fluid
     for a in range(sim.scene.dim):
         check(f[("au", "av")[a]], acc[:, a], accm[:, a], f"a{a}")
@@ -291,8 +316,9 @@ def run_state(case, scheme, threads, steps=30, **kw):
         edacsph.set_threads(2)
 
 
-@pytest.mark.parametrize("case,scheme", [("taylor_green", "edac-tv"), ("poiseuille", "edac-tv"),
-                                         ("couette", "edac")])
+@pytest.mark.parametrize(
+    "case,scheme", [("taylor_green", "edac-tv"), ("poiseuille", "edac-tv"), ("couette", "edac")]
+)
 def test_runs_bitwise_identical_for_any_thread_count(case, scheme):
     one = run_state(case, scheme, 1)
     two = run_state(case, scheme, 2)

@@ -42,33 +42,28 @@ def test_hydrostatic_tank_1e5_steps(scheme, p_tol):
     assert np.hypot(scene.fluid.u, scene.fluid.v).max() < 0.01
 
 
-@pytest.mark.parametrize(
-    "scheme",
-    [
-        pytest.param(
-            "edac",
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=edacsph.BlowUpError,
-                reason="known defect: at nx = 20 an EDAC particle passes all four wall layers of "
-                "the right wall at t = 1.45 (step 6160) after the run-up; see issue #8 notes",
-            ),
-        ),
-        "wcsph",
-    ],
-)
+@pytest.mark.parametrize("scheme", ["edac", "wcsph"])
 def test_dam_break_never_leaks(scheme):
     """Dam break to t = 2.5 (the flow hits the far wall and runs back): no fluid particle ever gets
-    through the four wall layers (x in [-4 dx, 4 + 4 dx], y >= -4 dx).
+    through the four wall layers (x in [-4 dx, 4 + 4 dx], y >= -4 dx), and for EDAC no particle
+    centre gets even half a spacing past the wall surface (the first wall layer's centres are at
+    dx/2).
 
-    Known and not fixed: at the impacts fluid particles do cross the wall surface into the wall
-    layers (measured for EDAC at nx = 20: up to 0.7 dx with the default step, 2.9 dx with half of
-    it), so the strict count of particles beyond the surface is not zero; see the issue notes."""
+    Before the case's EDAC defaults had artificial viscosity (alpha = 0.1) and walls that only
+    push, a particle went through all four layers of the right wall at t = 1.45 (nx = 20; at most
+    0.6 dx past the surface with walls that only push, none with both; issue 8 notes)."""
     db = cases.get("dam_break")
     scene = db.make(nx=20)
     sim = edacsph.Simulation(scene, scheme, tf=0.0, **cases.scheme_options("dam_break", scheme))
     t4 = 4 * scene.dx
+    deepest = -np.inf
     for t in np.arange(0.1, 2.501, 0.1):
         sim.tf = float(t)
         sim.run()
         assert outside(scene, -t4, 4.0 + t4, -t4) == 0, f"leak at t = {sim.t}"
+        f = scene.fluid
+        depth = max((-f.x).max(), (f.x - 4.0).max(), (-f.y).max()) / scene.dx
+        deepest = max(deepest, depth)
+        if scheme == "edac":
+            assert depth < 0.5, f"a particle {depth:.2f} dx inside the wall at t = {sim.t}"
+    print(f"{scheme}: deepest particle centre {deepest:.2f} dx past the wall surface")

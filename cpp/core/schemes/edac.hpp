@@ -11,6 +11,9 @@
 // their ghost velocity in the viscous term.
 #pragma once
 
+#include <algorithm>
+
+#include "../equations/artificial_viscosity.hpp"
 #include "../equations/edac.hpp"
 #include "../equations/momentum.hpp"
 #include "../equations/viscosity.hpp"
@@ -26,6 +29,11 @@ struct EdacParams {
   double eta2 = 0.0;      // 0.01 h^2
   bool journal = true;    // journal (number-density, averaged) or seed (Monaghan, constant rho) form
   Vec<D> g = Vec<D>::Zero();
+  double h = 0.0;          // smoothing length (artificial viscosity)
+  double alpha_av = 0.0;   // Monaghan artificial viscosity in the momentum equation (0 = off)
+  // With clamped wall pressure (free surfaces) a wall only pushes: in fluid-wall pressure terms the
+  // fluid's own negative pressure is taken as zero too, else it pulls the particle into the wall.
+  bool wall_pushes_only = false;
 };
 
 template <int D, class K>
@@ -62,21 +70,23 @@ void edac_rates(System<D>& sys, const K& kern, const EdacParams<D>& P) {
     double dpdt = 0.0;
 
     // One pair: source mass, density, volume, pressure, velocity (divergence) and viscous velocity.
-    auto pair = [&](const Pair<D>& q, double mj, double rhoj, double Vj, double pj, const Vec<D>& uj,
+    auto pair = [&](const Pair<D>& q, double mj, double rhoj, double Vj, double pi_, double pj, const Vec<D>& uj,
                     const Vec<D>& uvisc) {
       const double Fr = kern.F(q.r);  // grad_i W_ij = Fr x_ij
       const double Fij = Fr * q.r2;   // x_ij . grad_i W_ij
       const Vec<D> gradW = Fr * q.xij;
       double sp, sv, diff;
       if (P.journal) {
-        sp = eq::ipa_pressure(mi, Vi, Vj, pi, rhoi, pj, rhoj);
+        sp = eq::ipa_pressure(mi, Vi, Vj, pi_, rhoi, pj, rhoj);
         sv = eq::ipa_viscosity(mi, Vi, Vj, rhoi, rhoj, P.nu, Fij, q.r2, P.eta2);
         diff = eq::edac_diffusion_ipa(mi, Vi, Vj, rhoi, rhoj, P.nu_edac, pi - pj, Fij, q.r2, P.eta2);
       } else {
-        sp = eq::monaghan_pressure(mj, pi, rhoi, pj, rhoj);
+        sp = eq::monaghan_pressure(mj, pi_, rhoi, pj, rhoj);
         sv = eq::morris_viscosity(mj, rhoi, rhoj, P.nu, Fij, q.r2, P.eta2);
         diff = eq::edac_diffusion_seed(mj, rhoj, P.nu_edac, pi - pj, Fij, q.r2, P.eta2);
       }
+      if (P.alpha_av > 0.0)  // the same c_s on both sides
+        sp += eq::monaghan_av(mj, P.alpha_av, 0.0, P.h, (ui - uj).dot(q.xij), q.r2, P.eta2, P.c0, 0.5 * (rhoi + rhoj));
       acc += sp * gradW + sv * (ui - uvisc);
       dpdt += eq::edac_divergence(c2, mj, rhoi, rhoj, (ui - uj).dot(gradW)) + diff;
     };
@@ -85,12 +95,14 @@ void edac_rates(System<D>& sys, const K& kern, const EdacParams<D>& P) {
       const auto j = static_cast<std::size_t>(q.j);
       if (j == i) return;  // no self term in any rate
       const Vec<D> uj = load<D>(uf, j);
-      pair(q, m[j], rho[j], P.journal ? 1.0 / sig[j] : m[j] / rho[j], p[j], uj, uj);
+      pair(q, m[j], rho[j], P.journal ? 1.0 / sig[j] : m[j] / rho[j], pi, p[j], uj, uj);
     });
     if (walls) {
+      const double pi_wall = P.wall_pushes_only ? std::max(pi, 0.0) : pi;
       for_each_pair(box, sys.fw(), i, xi, xw, [&](const Pair<D>& q) {
         const auto j = static_cast<std::size_t>(q.j);
-        pair(q, mw[j], rhow[j], P.journal ? 1.0 / sigw[j] : mw[j] / rhow[j], pw[j], load<D>(uw, j), load<D>(ugw, j));
+        pair(q, mw[j], rhow[j], P.journal ? 1.0 / sigw[j] : mw[j] / rhow[j], pi_wall, pw[j], load<D>(uw, j),
+             load<D>(ugw, j));
       });
     }
     store<D>(au, i, acc + P.g);

@@ -4,7 +4,9 @@ Column W x H (1 x 2) against the left wall of a 4 x 4 tank with no lid, g = 9.81
 Compared quantity: the surge front Z/W = (max x of the fluid + dx/2)/W against
 T = t sqrt(2 g / W), with Koshizuka & Oka (1996) and Martin & Moyce (1952) (refdata shipped in
 edacsph/data). Defaults as the classic set-up: c0 = 10 sqrt(2 g H), h = 1.3 dx, wall pressure
-clamped at zero (a negative wall pressure would glue the fluid to the wall).
+clamped at zero (a negative wall pressure would glue the fluid to the wall) and, for EDAC, walls
+that only push and Monaghan artificial viscosity alpha = 0.1 (as WCSPH here) so that impacts do not
+drive particles into the wall layers.
 """
 
 from __future__ import annotations
@@ -24,7 +26,9 @@ DEFAULT_SCHEME = "edac"
 DEFAULTS = dict(nx=30, W=1.0, H=2.0, tank=4.0, g=9.81, rho0=1000.0, tf=1.0)
 #: scheme options this case needs unless the user says otherwise
 SCHEME_OPTIONS = {
-    "edac": dict(hdx=1.3, clamp_wall_pressure=True),
+    # alpha = 0.1 artificial viscosity, as WCSPH has in this case: without it impacts drive
+    # particles into and through the wall layers at coarse resolution (issue 8 notes)
+    "edac": dict(hdx=1.3, clamp_wall_pressure=True, av_alpha=0.1),
     "wcsph": dict(hdx=1.3),
 }
 

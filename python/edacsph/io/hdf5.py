@@ -16,7 +16,8 @@ from typing import Any
 import h5py
 import numpy as np
 
-FORMAT_VERSION = 1
+# 2: stored rates and recomputed fields in float32, the journal-form EDAC density left out
+FORMAT_VERSION = 2
 _SNAP = re.compile(r"^(?P<case>.+)_(?P<step>\d{6,})\.h5$")
 
 
@@ -38,20 +39,28 @@ def write_snapshot(
     fields: Any = None,
     float32: bool = False,
     restartable: bool | None = None,
+    constants: dict[str, float] | None = None,
 ) -> Path:
     """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
     rename): a reader never sees a partial file under the final name.
 
     ``fields``: write only these properties (positions always): a list for every array, or a
-    dict {array name: list}; ``float32``: single precision. ``restartable`` is recorded as an
-    attribute (default: True only for all fields in float64).
+    dict {array name: list}, or a dict {array name: {property: kind}} (a scheme's
+    ``snapshot_layout``: ``state`` in float64, ``rate`` in float32 when every value is exactly a
+    float32 (else float64), ``view`` in float32); ``float32``: single precision throughout.
+    ``restartable`` is recorded as an attribute (default: True only for all fields in float64).
+    ``constants``: values shared by every particle (the smoothing length ``h``), written as
+    datasets of their own in every group (they compress to almost nothing) unless the array
+    has the property itself.
     """
     if restartable is None:
         restartable = fields is None and not float32
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
-        with h5py.File(tmp, "w") as f:
+        # the HDF5 1.10 file format: smaller object headers and chunk indexes (about 2 bytes a
+        # particle at 10^4 particles); ParaView 5.6 and later read it
+        with h5py.File(tmp, "w", libver=("v110", "latest")) as f:
             f.attrs["t"] = float(t)
             f.attrs["step"] = int(step)
             f.attrs["dim"] = int(dim)
@@ -62,7 +71,6 @@ def write_snapshot(
             f.attrs["restartable"] = int(bool(restartable) and not float32)
             for k, v in (extra_attrs or {}).items():
                 f.attrs[k] = v
-            dtype = np.float32 if float32 else np.float64
             for name, pa in arrays.items():
                 g = f.create_group(name)
                 want = fields.get(name) if isinstance(fields, dict) else fields
@@ -72,20 +80,43 @@ def write_snapshot(
                     else [p for p in pa.properties if p in want or p in ("x", "y", "z")]
                 )
                 for prop in keep:
-                    data = np.asarray(pa[prop], dtype=dtype)
-                    # Lossless gzip keeps snapshots restartable bit for bit; byte shuffling was
-                    # measured to compress SPH fields worse, so it is off.
-                    g.create_dataset(
-                        prop,
-                        data=data,
-                        compression="gzip" if len(data) else None,
-                        compression_opts=4 if len(data) else None,
-                    )
+                    kind = want.get(prop, "state") if isinstance(want, dict) else "state"
+                    data = np.asarray(pa[prop], dtype=np.float64)
+                    if float32 or kind == "view":
+                        data = data.astype(np.float32)
+                    elif kind == "rate":
+                        single = data.astype(np.float32)
+                        if np.array_equal(single, data):  # exact: the run rounded its rates
+                            data = single
+                    _dataset(g, prop, data)
+                for prop, value in (constants or {}).items():
+                    if prop not in g:
+                        _dataset(g, prop, np.full(len(pa), float(value)))
         os.replace(tmp, path)
     finally:
         if tmp.exists():
             tmp.unlink()
     return path
+
+
+def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> None:
+    """Lossless gzip with byte shuffling (both standard HDF5 filters, so ParaView reads them):
+    grouping the bytes of each significance together shrinks mid-run SPH fields by about 10 %
+    (measured on Taylor-Green, edac-tv, nx = 100 at t = 2). One chunk per array up to 64 Ki
+    values keeps the chunk index small."""
+    n = len(data)
+    if n == 0:
+        g.create_dataset(name, data=data, track_times=False)
+        return
+    g.create_dataset(
+        name,
+        data=data,
+        chunks=(min(n, 1 << 16),),
+        compression="gzip",
+        compression_opts=4,
+        shuffle=True,
+        track_times=False,
+    )
 
 
 def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:

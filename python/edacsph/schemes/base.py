@@ -133,15 +133,35 @@ class Scheme(ABC):
     #: a restart needs (the integrator's stored rates, frozen values); set by subclasses
     restart_fluid: tuple[str, ...] = ()
     restart_wall: tuple[str, ...] = ()
+    #: properties that every evaluation recomputes before it uses them: snapshots hold them in
+    #: single precision, for viewing only (a restart recomputes them)
+    derived_fluid: tuple[str, ...] = ()
+    derived_wall: tuple[str, ...] = ("p",)  # the Adami wall pressure, from the fluid
+
+    def stored_rates(self, dim: int) -> list[str]:
+        """Fluid rates that the integrator carries from one step to the next (the predictor or
+        the first kick uses them). They are rounded to single precision after every evaluation
+        that produced them, so a snapshot holds them exactly in float32; the step that computed
+        them uses them at full precision."""
+        return list(("au", "av", "aw")[:dim]) + _expand(self.restart_fluid, dim)
+
+    def snapshot_layout(self, dim: int) -> dict[str, dict[str, str]]:
+        """Per particle array, each property a default (restartable) snapshot holds and how:
+        ``"state"`` (float64, the integrator's state), ``"rate"`` (a stored rate: float32, exact
+        since it was rounded) or ``"view"`` (recomputed before use: float32, for viewing)."""
+        base = list(("x", "y", "z")[:dim]) + list(("u", "v", "w")[:dim]) + ["m", "rho", "p"]
+        fluid = {n: "state" for n in base}
+        fluid.update({n: "view" for n in self.derived_fluid})
+        fluid.update({n: "rate" for n in self.stored_rates(dim)})
+        wall = {n: "state" for n in base + _expand(self.restart_wall, dim)}
+        wall.update({n: "view" for n in self.derived_wall})
+        return {"fluid": fluid, "wall": wall}
 
     def restart_fields(self, dim: int) -> dict[str, list[str]]:
-        """Per particle array, the properties a snapshot must hold for an exact restart; the rest
-        (integrator scratch, number density, wall pressure, ...) is recomputed before use."""
-        base = list(("x", "y", "z")[:dim]) + list(("u", "v", "w")[:dim]) + ["m", "rho", "p"]
-        return {
-            "fluid": base + list(("au", "av", "aw")[:dim]) + _expand(self.restart_fluid, dim),
-            "wall": base + _expand(self.restart_wall, dim),
-        }
+        """Per particle array, the properties a default snapshot holds (see
+        :meth:`snapshot_layout`); everything else (integrator scratch, number density, ...) is
+        recomputed before use."""
+        return {a: list(props) for a, props in self.snapshot_layout(dim).items()}
 
     def evolved(self) -> list[str]:
         """Fluid properties checked for NaN every step."""

@@ -39,6 +39,8 @@ class EDAC(Scheme):
         c0_factor: float = 10.0,
         clamp_wall_pressure: bool = False,
         eta: float = 0.01,
+        av_alpha: float = 0.0,
+        wall_pushes_only: bool | None = None,
     ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
         if form not in FORMS:
@@ -46,8 +48,16 @@ class EDAC(Scheme):
         if not (math.isfinite(alpha) and alpha >= 0):
             raise ValueError(f"alpha (EDAC) must be a non-negative number, got {alpha!r}")
         self.form = form
+        # journal form: rho = m sigma is a weight recomputed every evaluation (EDAC holds density
+        # constant), so snapshots hold it for viewing only
+        self.derived_fluid = ("rho",) if form == "journal" else ()
         self.alpha = float(alpha)
         self.clamp = bool(clamp_wall_pressure)
+        if not (math.isfinite(av_alpha) and av_alpha >= 0):
+            raise ValueError(f"av_alpha must be a non-negative number, got {av_alpha!r}")
+        self.av_alpha = float(av_alpha)
+        # walls that cannot pull fluid go with walls whose pressure cannot be negative
+        self.wall_pushes_only = self.clamp if wall_pushes_only is None else bool(wall_pushes_only)
 
     def fluid_properties(self, dim: int) -> dict[str, float]:
         props = dict(p=0.0, ap=0.0, p0=0.0)
@@ -71,6 +81,8 @@ class EDAC(Scheme):
             form=self.form,
             alpha=self.alpha,
             clamp_wall_pressure=self.clamp,
+            av_alpha=self.av_alpha,
+            wall_pushes_only=self.wall_pushes_only,
             nu_edac=self.alpha * p["h"] * p["c0"] / 8.0,
         )
         return p
@@ -81,7 +93,16 @@ class EDAC(Scheme):
         if journal:
             system.number_density(set_rho=True)
         system.wall_bc(p["g"], self.clamp)
-        system.edac_rates(p["c0"], p["nu"], p["nu_edac"], p["eta2"], journal, p["g"])
+        system.edac_rates(
+            p["c0"],
+            p["nu"],
+            p["nu_edac"],
+            p["eta2"],
+            journal,
+            p["g"],
+            self.av_alpha,
+            self.wall_pushes_only,
+        )
 
     _SCALARS = [("p", "ap", "p0")]
 

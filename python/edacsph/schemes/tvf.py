@@ -74,6 +74,8 @@ class TVF(Scheme):
 
     restart_fluid = ("a@hat*",)
     restart_wall = ("sigma",)  # frozen at its lattice value
+    derived_fluid = ("p", "rho")  # summation density and its equation of state
+    derived_wall = ("p", "rho")  # Adami pressure and the density from it
 
     def fluid_properties(self, dim: int) -> dict[str, float]:
         props = dict(p=0.0, sigma=0.0)

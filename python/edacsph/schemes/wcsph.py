@@ -103,6 +103,8 @@ class WCSPH(Scheme):
 
     # -- properties ----------------------------------------------------------------------------
     restart_fluid = ("arho",)
+    derived_fluid = ("p",)  # the Tait equation of state of rho
+    derived_wall = ("p", "rho")  # Adami pressure and the Tait-consistent density
 
     def fluid_properties(self, dim: int) -> dict[str, float]:
         props = dict(p=0.0, cs=0.0, arho=0.0, rho0s=0.0)
