@@ -34,6 +34,9 @@ _NUMERICAL_KEYS = {
     "nu_edac",
     "pb",
     "pb_factor",
+    "av_alpha",
+    "wall_pushes_only",
+    "single_precision_rates",
 }
 
 
@@ -96,6 +99,7 @@ class Simulation:
         output_fields: Any = None,
         output_float32: bool = False,
         xdmf: bool = True,
+        single_precision_rates: bool = True,
         _restart: dict | None = None,
         **scheme_options: Any,
     ) -> None:
@@ -134,6 +138,10 @@ class Simulation:
         if not (math.isfinite(self.dt) and self.dt > 0):
             raise ValueError(f"dt must be a positive finite number, got {dt!r}")
         self.params["dt"] = self.dt
+        # Carried rates rounded to float32 (see _round_rates): exact restarts from snapshots of
+        # up to 17 bytes a particle less; False keeps them in float64.
+        self.single_precision_rates = bool(single_precision_rates)
+        self.params["single_precision_rates"] = self.single_precision_rates
         self._allocate()
         if self.output_fields is not None:
             known = set().union(*(pa.properties for pa in scene.arrays().values()))
@@ -147,7 +155,7 @@ class Simulation:
         if _restart is None:
             self._check_not_in_walls()
         self.system = self._build_system()
-        self._stored_rates = self.scheme.stored_rates(scene.dim)
+        self._stored_rates = self.scheme.rounded_rates(scene.dim)
         self.info = RunInfo(dt=self.dt)
         if self.output_dir is not None:
             self._prepare_output()
@@ -218,6 +226,7 @@ class Simulation:
             tf=tf,
             dt=float(params["dt"]),
             output_dir=output_dir,
+            single_precision_rates=bool(params.get("single_precision_rates", False)),
             _restart=snap,
             **kwargs,
         )
@@ -226,9 +235,12 @@ class Simulation:
     def _round_rates(self) -> None:
         """The rates carried to the next step are kept in single precision (each step uses its own
         fresh rates at full precision; only the next predictor sees the rounded ones, a change of
-        1e-8 relative in an O(dt) term). A snapshot then holds them exactly in float32: an exact
-        restart costs 4 bytes per rate instead of 8."""
-        self.system.round_to_single(self._stored_rates)
+        6e-8 relative in an O(dt) term). A snapshot then holds them exactly in float32: an exact
+        restart costs 4 bytes per rate instead of 8. Only rates that never update momentum
+        directly are rounded (``Scheme.rounded_rates``), so momentum stays conserved to
+        round-off."""
+        if self.single_precision_rates:
+            self.system.round_to_single(self._stored_rates)
 
     def _allocate(self) -> None:
         dim = self.scene.dim

@@ -155,7 +155,8 @@ def messy_channel(seed=3):
 def test_rates_match_numpy_reference_with_walls_and_every_option():
     sc = messy_channel()
     opts = dict(alpha=0.3, beta=0.5, gamma=7.0, tensile_correction=True, delta=0.1, xsph=0.5)
-    sim = Simulation(sc, "wcsph", tf=0.0, c0=10.0, **opts)  # evaluates once at t = 0
+    # evaluates once at t = 0; rates at full precision to compare with the reference
+    sim = Simulation(sc, "wcsph", tf=0.0, c0=10.0, single_precision_rates=False, **opts)
     ref = reference_rates(sc, sim.params, sim.scheme.kernel, opts)
     f, w = sc.fluid, sc.wall
     np.testing.assert_allclose(f.p, ref["p"], rtol=1e-12, atol=1e-12)

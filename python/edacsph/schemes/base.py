@@ -142,8 +142,14 @@ class Scheme(ABC):
         """Fluid rates that the integrator carries from one step to the next (the predictor or
         the first kick uses them). They are rounded to single precision after every evaluation
         that produced them, so a snapshot holds them exactly in float32; the step that computed
-        them uses them at full precision."""
+        them uses them at full precision (see :meth:`rounded_rates`)."""
         return list(("au", "av", "aw")[:dim]) + _expand(self.restart_fluid, dim)
+
+    def rounded_rates(self, dim: int) -> list[str]:
+        """The stored rates a run keeps in single precision: those the next step uses only in a
+        predictor (PEC: the midpoint state) or to move particles, never to change momentum
+        directly (a kick with rounded accelerations would break momentum conservation)."""
+        return self.stored_rates(dim)
 
     def snapshot_layout(self, dim: int) -> dict[str, dict[str, str]]:
         """Per particle array, each property a default (restartable) snapshot holds and how:

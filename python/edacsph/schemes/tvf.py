@@ -77,6 +77,11 @@ class TVF(Scheme):
     derived_fluid = ("p", "rho")  # summation density and its equation of state
     derived_wall = ("p", "rho")  # Adami pressure and the density from it
 
+    def rounded_rates(self, dim: int) -> list[str]:
+        # the first kick adds dt/2 a to u: a must stay float64 for exact momentum conservation;
+        # the transport accelerations only move particles
+        return [n for n in self.stored_rates(dim) if n not in ("au", "av", "aw")]
+
     def fluid_properties(self, dim: int) -> dict[str, float]:
         props = dict(p=0.0, sigma=0.0)
         for names in (("au", "av", "aw"), ("uhat", "vhat", "what"), ("auhat", "avhat", "awhat")):
