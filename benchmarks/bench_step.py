@@ -6,6 +6,12 @@ The fluid is re-sorted by cell every 25 steps, as the simulation loop does. With
 stages of one step are also timed one by one (median over the timed steps).
 
     python benchmarks/bench_step.py [--nx 50 100 200] [--threads 1 2] [--stages] [--json out.json]
+    python benchmarks/bench_step.py --overhead [--nx 100]
+
+``--overhead`` bounds the Python cost of a step of ``Simulation.run()`` (the loop, its checks,
+the scheme's calls into the core): it times run() on a 4 x 4 Taylor-Green box, where the C++
+work is next to nothing, against run() at each --nx; the ratio is an upper bound of the Python
+share of a step.
 """
 
 from __future__ import annotations
@@ -63,6 +69,31 @@ def time_stages(sim: edacsph.Simulation, nsteps: int) -> dict[str, float]:
     return {k: float(np.median(v)) for k, v in times.items()}
 
 
+def run_seconds_per_step(nx: int, steps: int, repeats: int = 5) -> float:
+    """Median seconds per step of Simulation.run() (no output) over ``repeats`` runs."""
+    out = []
+    for _ in range(repeats):
+        scene = cases.get("taylor_green").make(nx=nx)
+        sim = edacsph.Simulation(scene, "edac-tv", tf=1e9, max_steps=steps)
+        t0 = time.perf_counter()
+        sim.run()
+        out.append((time.perf_counter() - t0) / steps)
+    return float(np.median(out))
+
+
+def overhead(nxs: list[int], threads: list[int]) -> None:
+    print(
+        f"{'nx':>5} {'threads':>7} {'run ms/step':>11} {'4x4 ms/step':>11} {'Python share <=':>15}"
+    )
+    for t in threads:
+        edacsph.set_threads(t)
+        tiny = run_seconds_per_step(4, 2000)
+        for nx in nxs:
+            n = nx * nx
+            full = run_seconds_per_step(nx, max(20, int(2e6 / n)))
+            print(f"{nx:>5} {t:>7} {1e3 * full:>11.3f} {1e3 * tiny:>11.4f} {tiny / full:>14.1%}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -73,7 +104,11 @@ def main() -> None:
     ap.add_argument("--work", type=float, default=4e5, help="particle-steps per block")
     ap.add_argument("--stages", action="store_true", help="also time each stage of a step")
     ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--overhead", action="store_true", help="bound the Python share of a step")
     args = ap.parse_args()
+    if args.overhead:
+        overhead(args.nx, args.threads)
+        return
 
     rows = []
     print(f"edacsph {edacsph.__version__}  openmp={edacsph.have_openmp()}  {platform.machine()}")

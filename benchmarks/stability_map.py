@@ -145,7 +145,16 @@ def main() -> None:
         help="column labels to run: " + ", ".join(c[0] for c in SCHEMES),
     )
     ap.add_argument("--out", default="docs/figures/stability_map")
+    ap.add_argument(
+        "--replot", metavar="CSV", help="only redraw the figure (next to CSV) from a CSV it wrote"
+    )
     args = ap.parse_args()
+    if args.replot:
+        with open(args.replot, newline="") as fh:
+            rows = [_typed(r) for r in csv.DictReader(fh)]
+        present = list(dict.fromkeys(r["scheme"] for r in rows))
+        _figure(rows, present, Path(args.replot).with_suffix(".png"))
+        return
     rows = []
     for case, label, make, tf in RUNS:
         for col, scheme, extra in [c for c in SCHEMES if c[0] in args.schemes]:
@@ -198,6 +207,19 @@ def main() -> None:
     _figure(rows, args.schemes, out.with_suffix(".png"))
 
 
+def _typed(row: dict) -> dict:
+    """A CSV row back to numbers where it holds numbers (empty cells dropped)."""
+    out = {}
+    for k, v in row.items():
+        if v in ("", None):
+            continue
+        try:
+            out[k] = float(v) if k not in ("run", "scheme", "status", "flags", "detail") else v
+        except ValueError:
+            out[k] = v
+    return out
+
+
 def _figure(rows, schemes, path):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -205,6 +227,7 @@ def _figure(rows, schemes, path):
     labels = list(dict.fromkeys(r["run"] for r in rows))
     colour = {
         "stable": "#4caf50",
+        "stable, flagged": "#fdd835",  # ran to the end, but an indicator says the answer is poor
         "blow-up": "#e53935",
         "refused": "#9e9e9e",
         "timeout": "#ff9800",
@@ -213,13 +236,14 @@ def _figure(rows, schemes, path):
     fig = Figure(figsize=(9, 4.5))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(111)
+    from matplotlib.patches import Patch, Rectangle
+
     for r in rows:
         x, y = schemes.index(r["scheme"]), labels.index(r["run"])
-        ax.add_patch(
-            __import__("matplotlib.patches", fromlist=["Rectangle"]).Rectangle(
-                (x - 0.5, y - 0.5), 1, 1, color=colour.get(r["status"], "white")
-            )
-        )
+        status = r["status"]
+        if status == "stable" and r.get("flags"):
+            status = "stable, flagged"
+        ax.add_patch(Rectangle((x - 0.5, y - 0.5), 1, 1, color=colour.get(status, "white")))
         txt = r["status"] + (f"\n{r['flags']}" if r.get("flags") else "")
         if "p_noise" in r:
             txt += f"\np noise {r['p_noise']:.2g}\nmin d {r.get('min_dist', float('nan')):.2f} dx"
@@ -230,6 +254,16 @@ def _figure(rows, schemes, path):
     ax.set_yticks(range(len(labels)), labels)
     ax.invert_yaxis()
     ax.set_title("Stability map: status and indicators at the end of each run")
+    seen = {
+        ("stable, flagged" if r["status"] == "stable" and r.get("flags") else r["status"])
+        for r in rows
+    }
+    ax.legend(
+        handles=[Patch(color=c, label=k) for k, c in colour.items() if k in seen],
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        fontsize=7,
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 
