@@ -15,11 +15,12 @@ option(EDACSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 #   pip install . -C cmake.define.EDACSPH_ARCH=x86-64-v3            (any AVX2 machine)
 # A native build runs only on machines with the build machine's instruction set.
 #
-# Floating point: -ffp-contract is always given explicitly (EDACSPH_FP_CONTRACT, default "off"):
-# with "off" no multiply-add is fused, so every result is rounded exactly as the source is written,
-# whatever the instruction set: a native build gives bitwise the same numbers as a portable one.
-# "fast" lets the compiler fuse a*b+c into FMA instructions where it likes, which changes results
-# at the round-off level from one build (or machine) to another.
+# Floating point: -ffp-contract is always given explicitly (EDACSPH_FP_CONTRACT, default "fast"):
+# "fast" lets the compiler fuse a*b+c into one FMA instruction where the target has it (measured
+# about 15 % faster per step, native builds, Taylor-Green edac-tv); results then differ at the
+# round-off level between machines with and without FMA. "off" fuses nothing, so every result is
+# rounded exactly as the source is written and a native build gives bitwise the numbers of a
+# portable one.
 # Either way results are deterministic from run to run and identical for any thread count: every
 # sum is formed in a fixed order per particle. There is no -ffast-math; the only other flags are
 # -fno-math-errno (sqrt need not set errno, so it can be vectorised) and -fno-trapping-math
@@ -27,7 +28,7 @@ option(EDACSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # vectorise); neither changes any computed value.
 option(EDACSPH_NATIVE "Tune for the build machine (-march=native)" ON)
 set(EDACSPH_ARCH "" CACHE STRING "Target instruction set for -march= (overrides EDACSPH_NATIVE), e.g. x86-64-v3")
-set(EDACSPH_FP_CONTRACT "off" CACHE STRING "-ffp-contract= mode: off (no FMA fusion, default) or fast")
+set(EDACSPH_FP_CONTRACT "fast" CACHE STRING "-ffp-contract= mode: fast (FMA fusion, default) or off")
 set_property(CACHE EDACSPH_FP_CONTRACT PROPERTY STRINGS off fast)
 
 find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
