@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "box.hpp"
+#include "parallel.hpp"
 #include "types.hpp"
 
 namespace edacsph {
@@ -115,23 +116,34 @@ class CellList {
 
  private:
   void wrap_and_bound(const std::array<const double*, D>& pos, std::size_t stride) {
+    const auto n = static_cast<std::int64_t>(n_);
     for (int a = 0; a < D; ++a) {
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (std::size_t i = 0; i < n_; ++i) {
+      std::int64_t bad = n;  // the first point that is not finite or lies outside on a closed axis
+      const bool per = box_.periodic[a];
+      const double blo = box_.lo[a], bhi = box_.hi[a];
+      double* xa = xs_[a].data();
+      // min/max are exact, so the bounds do not depend on the thread count
+#pragma omp parallel for schedule(static) reduction(min : lo, bad) reduction(max : hi)
+      for (std::int64_t i = 0; i < n; ++i) {
+        const double x = pos[a][static_cast<std::size_t>(i) * stride];
+        if (!std::isfinite(x) || (!per && (x < blo || x > bhi))) {
+          bad = std::min(bad, i);
+          continue;
+        }
+        const double w = per ? box_.wrap(x, a) : x;
+        xa[i] = w;
+        lo = std::min(lo, w);
+        hi = std::max(hi, w);
+      }
+      if (bad < n) {
+        const auto i = static_cast<std::size_t>(bad);
         const double x = pos[a][i * stride];
         if (!std::isfinite(x))
           throw InputError(std::string("coordinate ") + axis_name(a) + " of point " + std::to_string(i) + " is not finite");
-        double w = x;
-        if (box_.periodic[a]) {
-          w = box_.wrap(x, a);
-        } else if (x < box_.lo[a] || x > box_.hi[a]) {
-          throw InputError(std::string("point ") + std::to_string(i) + " lies outside the box along axis " +
-                           axis_name(a) + ": " + std::to_string(x) + " not in [" + std::to_string(box_.lo[a]) + ", " +
-                           std::to_string(box_.hi[a]) + "]");
-        }
-        xs_[a][i] = w;
-        lo = std::min(lo, w);
-        hi = std::max(hi, w);
+        throw InputError(std::string("point ") + std::to_string(i) + " lies outside the box along axis " +
+                         axis_name(a) + ": " + std::to_string(x) + " not in [" + std::to_string(blo) + ", " +
+                         std::to_string(bhi) + "]");
       }
       // The grid covers the whole box on periodic axes, and only the points' extent on the others
       // (clustered points in a large box then still get small cells).
@@ -180,25 +192,57 @@ class CellList {
   }
 
   // Every buffer is a member, so rebuilding a list of the same size allocates nothing.
+  // A stable counting sort by cell, in parallel: each thread counts the cells of its contiguous
+  // chunk of particles, the chunks' counts are laid out cell by cell in thread order, and each
+  // thread scatters its chunk in order. Particles keep their relative order within a cell, so the
+  // result is the same as a serial stable sort whatever the thread count.
   void bin() {
     std::vector<std::int64_t>& cell = cell_unsorted_;
     cell.resize(n_);
     cell_start_.assign(static_cast<std::size_t>(ncells_) + 1, 0);
     const auto n = static_cast<std::int64_t>(n_);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) cell[static_cast<std::size_t>(i)] = cell_index(static_cast<std::size_t>(i));
-    for (std::size_t i = 0; i < n_; ++i) ++cell_start_[static_cast<std::size_t>(cell[i]) + 1];
-    for (std::int64_t c = 0; c < ncells_; ++c) cell_start_[c + 1] += cell_start_[c];
-    std::vector<Offset>& fill = fill_;
-    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
     order_.resize(n_);
     rank_.resize(n_);
     cell_sorted_.resize(n_);
-    for (std::size_t i = 0; i < n_; ++i) {  // stable: particles keep their relative order in a cell
-      const auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(cell[i])]++);
-      order_[k] = static_cast<PIndex>(i);
-      rank_[i] = static_cast<PIndex>(k);
-      cell_sorted_[k] = cell[i];
+    const auto nc = static_cast<std::size_t>(ncells_);
+    // The per-thread counts cost nthreads x ncells: only when the grid is not much larger than
+    // the particle count (very sparse points in a huge box take the serial path).
+    const int T = static_cast<std::size_t>(ncells_) <= 2 * n_ + 1024 ? max_threads() : 1;
+    counts_.assign(static_cast<std::size_t>(T) * nc, 0);
+#pragma omp parallel num_threads(T)
+    {
+      const int t = thread_num(), nt = num_threads();
+      const std::int64_t chunk = (n + nt - 1) / nt;
+      const std::int64_t i0 = std::min(n, t * chunk), i1 = std::min(n, i0 + chunk);
+      Offset* cnt = counts_.data() + static_cast<std::size_t>(t) * nc;
+      for (std::int64_t i = i0; i < i1; ++i) {
+        const std::int64_t c = cell_index(static_cast<std::size_t>(i));
+        cell[static_cast<std::size_t>(i)] = c;
+        ++cnt[c];
+      }
+#pragma omp barrier
+#pragma omp single
+      {
+        // cell by cell, thread by thread: each (thread, cell) count becomes that chunk's start
+        Offset run = 0;
+        for (std::size_t c = 0; c < nc; ++c) {
+          cell_start_[c] = run;
+          for (int u = 0; u < nt; ++u) {
+            Offset& k = counts_[static_cast<std::size_t>(u) * nc + c];
+            const Offset len = k;
+            k = run;
+            run += len;
+          }
+        }
+        cell_start_[nc] = run;
+      }
+      for (std::int64_t i = i0; i < i1; ++i) {
+        const auto iu = static_cast<std::size_t>(i);
+        const auto k = static_cast<std::size_t>(cnt[cell[iu]]++);
+        order_[k] = static_cast<PIndex>(i);
+        rank_[iu] = static_cast<PIndex>(k);
+        cell_sorted_[k] = cell[iu];
+      }
     }
     Column& tmp = tmp_;
     tmp.resize(n_);
@@ -211,6 +255,7 @@ class CellList {
   }
 
   using Column = std::vector<double>;
+  std::vector<Offset> counts_;  // per-thread cell counts, then chunk starts (bin)
   Box<D> box_;
   double radius_ = 0.0;
   std::size_t n_ = 0;
@@ -222,7 +267,6 @@ class CellList {
   std::vector<std::int64_t> cell_sorted_;
   std::array<Column, D> xs_;
   std::vector<std::int64_t> cell_unsorted_;  // scratch of bin()
-  std::vector<Offset> fill_;
   Column tmp_;
 
  public:

@@ -23,6 +23,24 @@ inline void set_threads(int n) {
 #endif
 }
 
+// Inside a parallel region: this thread's number and the team size (0 and 1 outside or without
+// OpenMP).
+inline int thread_num() {
+#if defined(_OPENMP)
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+inline int num_threads() {
+#if defined(_OPENMP)
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
 inline bool have_openmp() {
 #if defined(_OPENMP)
   return true;

@@ -73,7 +73,9 @@ class System {
     const auto n = fluid_->size();
     for (int a = 0; a < D; ++a) {
       if (!box_.periodic[a]) continue;
-      for (std::size_t i = 0; i < n; ++i) x[a][i] = box_.wrap(x[a][i], a);
+      double* xa = x[a];
+#pragma omp parallel for schedule(static)
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) xa[i] = box_.wrap(xa[i], a);
     }
   }
 
