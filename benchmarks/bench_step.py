@@ -9,9 +9,9 @@ stages of one step are also timed one by one (median over the timed steps).
     python benchmarks/bench_step.py --overhead [--nx 100]
 
 ``--overhead`` bounds the Python cost of a step of ``Simulation.run()`` (the loop, its checks,
-the scheme's calls into the core): it times run() on a 4 x 4 Taylor-Green box, where the C++
-work is next to nothing, against run() at each --nx; the ratio is an upper bound of the Python
-share of a step.
+the scheme's calls into the core): it times run() on an 8 x 8 Taylor-Green box (the smallest
+the kernel allows), where the C++ work is next to nothing, against run() at each --nx; the
+ratio is an upper bound of the Python share of a step.
 """
 
 from __future__ import annotations
@@ -83,11 +83,11 @@ def run_seconds_per_step(nx: int, steps: int, repeats: int = 5) -> float:
 
 def overhead(nxs: list[int], threads: list[int]) -> None:
     print(
-        f"{'nx':>5} {'threads':>7} {'run ms/step':>11} {'4x4 ms/step':>11} {'Python share <=':>15}"
+        f"{'nx':>5} {'threads':>7} {'run ms/step':>11} {'8x8 ms/step':>11} {'Python share <=':>15}"
     )
     for t in threads:
         edacsph.set_threads(t)
-        tiny = run_seconds_per_step(4, 2000)
+        tiny = run_seconds_per_step(8, 2000)
         for nx in nxs:
             n = nx * nx
             full = run_seconds_per_step(nx, max(20, int(2e6 / n)))
