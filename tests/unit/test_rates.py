@@ -34,6 +34,21 @@ def separation(sim, dst, src, i, j):
     return d
 
 
+def pair_geometry(sim, nl, key, src):
+    """Every (i, j) entry of list ``key`` (self pairs dropped), with x_ij, r^2, grad_i W and
+    F_ij = x_ij . grad_i W."""
+    f, h, kern = sim.scene.fluid, sim.params["h"], sim.scheme.kernel
+    i, j = rows(*nl[key])
+    if key == "fluid-fluid":
+        keep = i != j
+        i, j = i[keep], j[keep]
+    xij = separation(sim, f, src, i, j)
+    r = np.linalg.norm(xij, axis=1)
+    r2 = np.sum(xij * xij, axis=1)
+    Fr = np.where(r < 1e-12 * h, 0.0, kern.dwdr(r, h) / np.where(r > 0, r, 1.0))
+    return i, j, xij, r2, Fr[:, None] * xij, Fr * r2
+
+
 def row_sum(i, terms, n):
     """Per-destination sums of terms (first axis = entries), and of their magnitudes."""
     out = np.zeros((n,) + terms.shape[1:])
@@ -112,8 +127,7 @@ def test_number_density_and_average_pressure(case, kernel):
 def tv_reference(sim):
     """tv_rates by the formulas of equations/*.hpp, pair by pair."""
     P, sc, f = sim.params, sim.scene, sim.scene.fluid
-    dim, n, h = sc.dim, len(sim.scene.fluid), P["h"]
-    kern = sim.scheme.kernel
+    dim, n = sc.dim, len(sim.scene.fluid)
     c2, nu, nue, eta2, pb = P["c0"] ** 2, P["nu"], P["nu_edac"], P["eta2"], P["pb"]
     nl = sim.system.neighbor_lists()
     wall = sc.wall if sc.wall is not None and len(sc.wall) else None
@@ -126,16 +140,7 @@ def tv_reference(sim):
     for key, src in (("fluid-fluid", f), ("fluid-wall", wall)):
         if src is None:
             continue
-        i, j = rows(*nl[key])
-        if key == "fluid-fluid":
-            keep = i != j
-            i, j = i[keep], j[keep]
-        xij = separation(sim, f, src, i, j)
-        r = np.linalg.norm(xij, axis=1)
-        r2 = np.sum(xij * xij, axis=1)
-        Fr = np.where(r < 1e-12 * h, 0.0, kern.dwdr(r, h) / np.where(r > 0, r, 1.0))
-        gW = Fr[:, None] * xij
-        Fij = Fr * r2
+        i, j, xij, r2, gW, Fij = pair_geometry(sim, nl, key, src)
         mi, rhoi, pi, Vi = f["m"][i], f["rho"][i], f["p"][i], 1.0 / f["sigma"][i]
         mj, rhoj, pj, Vj = src["m"][j], src["rho"][j], src["p"][j], 1.0 / src["sigma"][j]
         pa = f["pavg"][i]
@@ -220,7 +225,6 @@ def test_wall_bc(case, clamp):
 def edac_reference(sim, journal, av_alpha=0.0, pushes_only=False):
     P, sc, f = sim.params, sim.scene, sim.scene.fluid
     dim, n, h = sc.dim, len(f), P["h"]
-    kern = sim.scheme.kernel
     c2, nu, nue, eta2 = P["c0"] ** 2, P["nu"], P["nu_edac"], P["eta2"]
     nl = sim.system.neighbor_lists()
     wall = sc.wall if sc.wall is not None and len(sc.wall) else None
@@ -230,16 +234,7 @@ def edac_reference(sim, journal, av_alpha=0.0, pushes_only=False):
     for key, src in (("fluid-fluid", f), ("fluid-wall", wall)):
         if src is None:
             continue
-        i, j = rows(*nl[key])
-        if key == "fluid-fluid":
-            keep = i != j
-            i, j = i[keep], j[keep]
-        xij = separation(sim, f, src, i, j)
-        r = np.linalg.norm(xij, axis=1)
-        r2 = np.sum(xij * xij, axis=1)
-        Fr = np.where(r < 1e-12 * h, 0.0, kern.dwdr(r, h) / np.where(r > 0, r, 1.0))
-        gW = Fr[:, None] * xij
-        Fij = Fr * r2
+        i, j, xij, r2, gW, Fij = pair_geometry(sim, nl, key, src)
         mi, rhoi, pi = f["m"][i], f["rho"][i], f["p"][i]
         mj, rhoj, pj = src["m"][j], src["rho"][j], src["p"][j]
         # a wall never pulls the fluid: its own negative pressure counts as zero in the gradient
