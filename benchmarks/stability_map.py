@@ -148,6 +148,13 @@ def main() -> None:
     ap.add_argument(
         "--replot", metavar="CSV", help="only redraw the figure (next to CSV) from a CSV it wrote"
     )
+    ap.add_argument(
+        "--update",
+        metavar="RUN",
+        nargs="+",
+        help="re-run only the runs whose label contains one of these strings (for --schemes) and "
+        "replace their rows in the existing OUT.csv, .md and .png",
+    )
     args = ap.parse_args()
     if args.replot:
         with open(args.replot, newline="") as fh:
@@ -155,14 +162,25 @@ def main() -> None:
         present = list(dict.fromkeys(r["scheme"] for r in rows))
         _figure(rows, present, Path(args.replot).with_suffix(".png"))
         return
-    rows = []
+    out = Path(args.out)
+    old: list[dict] = []
+    if args.update:
+        with open(out.with_suffix(".csv"), newline="") as fh:
+            old = [_typed(r) for r in csv.DictReader(fh)]
+    new = {}
     for case, label, make, tf in RUNS:
+        if args.update and not any(u in label for u in args.update):
+            continue
         for col, scheme, extra in [c for c in SCHEMES if c[0] in args.schemes]:
             res, wall = run_one(case, scheme, extra, make, tf, args.nx, args.timeout)
             row = dict(run=label, scheme=col, wall_s=round(wall, 1), **res)
-            rows.append(row)
+            new[(label, col)] = row
             print(json.dumps(row), flush=True)
-    out = Path(args.out)
+    if args.update:  # the old table, with the re-run rows replaced in place
+        rows = [new.get((r["run"], r["scheme"]), r) for r in old]
+        args.schemes = list(dict.fromkeys(r["scheme"] for r in rows))
+    else:
+        rows = list(new.values())
     out.parent.mkdir(parents=True, exist_ok=True)
     keys = [
         "run",
@@ -191,6 +209,16 @@ def main() -> None:
     lines = [
         f"Stability map (nx = {args.nx}; command: python benchmarks/stability_map.py --nx {args.nx})",
         "",
+        *(
+            [
+                "Re-run since (`--update`), with the code of that time: "
+                + ", ".join(f"{r} / {c}" for r, c in new)
+                + ".",
+                "",
+            ]
+            if args.update
+            else []
+        ),
         "| run | scheme | status | flags | p noise | min dist/dx | void frac (initial) | energy drift "
         "| KE max/initial (cavity: KE/KE_lid) | t end | detail |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
