@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
+
+import edacsph
 
 
 def brute_force_pairs(points, radius, lo=None, hi=None, periodic=None):
@@ -74,3 +77,13 @@ def open_tank(nx=20, H=0.5, W=1.0, g=1.0, nu=0.05, layers=3, top=1.5):
         wall,
         dict(rho0=1.0, nu=nu, U=np.sqrt(2 * g * H), g=[0.0, -g], H=H),
     )
+
+
+@pytest.fixture
+def one_thread():
+    """Run on one thread (small runs are as fast, and not slowed by a busy shared machine), then
+    restore the thread count. Modules opt in with ``pytestmark = pytest.mark.usefixtures(...)``."""
+    before = edacsph._core.max_threads()
+    edacsph.set_threads(1)
+    yield
+    edacsph.set_threads(max(int(before), 1))

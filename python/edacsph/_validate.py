@@ -42,6 +42,32 @@ def positive(value: Any, name: str) -> float:
     return v
 
 
+def positive_numbers(*pairs: tuple[str, Any]) -> None:
+    """Each (name, value) must be a real number (not a string), finite and > 0 (case parameters)."""
+    for name, v in pairs:
+        ok = isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
+        if not (ok and np.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
+
+
+def particle_count(nx: Any) -> int:
+    """A case's resolution: an integer (not a bool) of at least 4."""
+    if not isinstance(nx, (int, np.integer)) or isinstance(nx, (bool, np.bool_)) or nx < 4:
+        raise ValueError(f"nx must be an integer >= 4, got {nx!r}")
+    return int(nx)
+
+
+def layer_count(layers: Any) -> int:
+    """Rows of wall particles: a positive integer (not a bool)."""
+    if (
+        not isinstance(layers, (int, np.integer))
+        or isinstance(layers, (bool, np.bool_))
+        or layers < 1
+    ):
+        raise ValueError(f"wall layers must be a positive integer, got {layers!r}")
+    return int(layers)
+
+
 def periodic_flags(periodic: Any, dim: int) -> list[bool]:
     """Per-axis periodic flags from None, one bool, or a sequence of ``dim`` bools."""
     if periodic is None:

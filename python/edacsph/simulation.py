@@ -155,7 +155,7 @@ class Simulation:
         if _restart is None:
             self._check_not_in_walls()
         self.system = self._build_system()
-        self._stored_rates = self.scheme.rounded_rates(scene.dim)
+        self._rounded_rates = self.scheme.rounded_rates(scene.dim)
         self.info = RunInfo(dt=self.dt)
         if self.output_dir is not None:
             self._prepare_output()
@@ -240,7 +240,7 @@ class Simulation:
         directly are rounded (``Scheme.rounded_rates``), so momentum stays conserved to
         round-off."""
         if self.single_precision_rates:
-            self.system.round_to_single(self._stored_rates)
+            self.system.round_to_single(self._rounded_rates)
 
     def _allocate(self) -> None:
         dim = self.scene.dim

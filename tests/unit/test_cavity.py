@@ -29,13 +29,7 @@ from edacsph.analysis import (
 from edacsph.analysis.cavity import sample_coordinates
 from edacsph.data import GHIA_RE, SUSPECT, ghia1982, reference_file
 
-
-@pytest.fixture(autouse=True, scope="module")
-def one_thread():
-    before = edacsph._core.max_threads()
-    edacsph.set_threads(1)
-    yield
-    edacsph.set_threads(before)
+pytestmark = pytest.mark.usefixtures("one_thread")
 
 
 # -- the case -----------------------------------------------------------------------------------

@@ -29,14 +29,7 @@ import edacsph
 from edacsph import Simulation, cases, schemes
 from edacsph.schemes.tvf import TVF
 
-
-@pytest.fixture(autouse=True, scope="module")
-def one_thread():
-    """Small runs: one thread is as fast and is not slowed by a busy shared machine."""
-    before = edacsph._core.max_threads()
-    edacsph.set_threads(1)
-    yield
-    edacsph.set_threads(before)
+pytestmark = pytest.mark.usefixtures("one_thread")
 
 
 def test_registered_and_properties():

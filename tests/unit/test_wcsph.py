@@ -11,17 +11,10 @@ import numpy as np
 import pytest
 
 import edacsph
-from edacsph import ParticleArray, Scene, Simulation, _core, cases, lattice, schemes
+from edacsph import ParticleArray, Scene, Simulation, cases, lattice, schemes
 from edacsph.schemes.wcsph import WCSPH
 
-
-@pytest.fixture(autouse=True)
-def one_thread():
-    """Run on one thread (the machine is shared) and restore the count afterwards."""
-    n = _core.max_threads()
-    edacsph.set_threads(1)
-    yield
-    edacsph.set_threads(max(int(n), 1))
+pytestmark = pytest.mark.usefixtures("one_thread")
 
 
 def configured(c0=10.0, rho0=1.0, gamma=7.0, **opts):

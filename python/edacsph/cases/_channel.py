@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import layer_count, particle_count
 from ..particles import ParticleArray
 from ..scene import Scene, lattice
 
@@ -23,10 +24,7 @@ def make_channel(
 
     Returns the scene (params to be filled by the case) and dx.
     """
-    if not isinstance(nx, (int, np.integer)) or nx < 4:
-        raise ValueError(f"nx must be an integer >= 4, got {nx!r}")
-    if not isinstance(layers, (int, np.integer)) or layers < 1:
-        raise ValueError(f"wall layers must be a positive integer, got {layers!r}")
+    nx, layers = particle_count(nx), layer_count(layers)
     dx = L / nx
     # The periodic length must hold twice the kernel support (minimum image); a little more is safe.
     ncol = max(int(round(strip / dx)), 2 * layers + 2)
@@ -39,6 +37,7 @@ def make_channel(
     fluid = ParticleArray("fluid", dim=2, x=fluid_pts[:, 0], y=fluid_pts[:, 1], m=m, rho=rho0)
     wall = ParticleArray("wall", dim=2, x=wall_pts[:, 0], y=wall_pts[:, 1], m=m, rho=rho0)
     wall.u = np.where(wall.y > L, top_speed, 0.0)
+    fluid.add_property("p", 0.0)
     scene = Scene(
         case,
         2,

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from .._validate import layer_count, particle_count, positive_numbers
 from ..data import GHIA_RE, GhiaTable, ghia1982
 from ..particles import ParticleArray
 from ..scene import Scene, lattice
@@ -37,14 +38,8 @@ def make(
 ) -> Scene:
     """nx: fluid particles along each side (dx = L/nx); layers: wall rows beyond every side
     (3 cover the quintic kernel at h = dx; the reference implementation uses 5)."""
-    if not isinstance(nx, (int, np.integer)) or isinstance(nx, bool) or nx < 4:
-        raise ValueError(f"nx must be an integer >= 4, got {nx!r}")
-    if not isinstance(layers, (int, np.integer)) or isinstance(layers, bool) or layers < 1:
-        raise ValueError(f"wall layers must be a positive integer, got {layers!r}")
-    for name, v in (("re", re), ("U", U), ("L", L), ("rho0", rho0)):
-        if not (isinstance(v, (int, float, np.floating)) and np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
-    nx, layers = int(nx), int(layers)
+    nx, layers = particle_count(nx), layer_count(layers)
+    positive_numbers(("re", re), ("U", U), ("L", L), ("rho0", rho0))
     re, U, L, rho0 = float(re), float(U), float(L), float(rho0)
     dx = L / nx
     ext = layers * dx

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import positive_numbers
 from ..scene import Scene
 from ._channel import fluid_error, make_channel
 
@@ -28,13 +29,10 @@ def make(
     layers: int = 3,
 ) -> Scene:
     """nx: particles across the plate spacing; layers: wall rows (enough for the kernel support)."""
-    for name, v in (("re", re), ("nu", nu), ("L", L), ("rho0", rho0), ("strip", strip)):
-        if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
+    positive_numbers(("re", re), ("nu", nu), ("L", L), ("rho0", rho0), ("strip", strip))
     U = re * nu / L
     scene, dx = make_channel(NAME, nx, layers, rho0, strip, L, top_speed=U)
     scene.params.update(rho0=rho0, nu=nu, U=U, L=L, Re=re, g=[0.0, 0.0])
-    scene.fluid.add_property("p", 0.0)
     return scene
 
 

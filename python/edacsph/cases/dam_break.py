@@ -16,6 +16,7 @@ from importlib import resources
 
 import numpy as np
 
+from .._validate import particle_count, positive_numbers
 from ..geometry import lattice, wall_layers
 from ..particles import ParticleArray
 from ..scene import Scene
@@ -45,11 +46,8 @@ def make(
 ) -> Scene:
     """nx: particles across the column width W. The domain extends ``headroom`` above the tank
     so that splashes stay inside it."""
-    if not isinstance(nx, (int, np.integer)) or nx < 4:
-        raise ValueError(f"nx must be an integer >= 4, got {nx!r}")
-    for name, v in (("W", W), ("H", H), ("tank", tank), ("g", g), ("rho0", rho0)):
-        if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
+    nx = particle_count(nx)
+    positive_numbers(("W", W), ("H", H), ("tank", tank), ("g", g), ("rho0", rho0))
     if W >= tank:
         raise ValueError(f"the column (W = {W}) must be narrower than the tank ({tank})")
     dx = W / nx

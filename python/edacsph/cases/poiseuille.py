@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import positive_numbers
 from ..scene import Scene
 from ._channel import fluid_error, make_channel
 
@@ -29,14 +30,11 @@ def make(
     layers: int = 3,
 ) -> Scene:
     """nx: particles across the plate spacing; layers: wall rows (enough for the kernel support)."""
-    for name, v in (("re", re), ("nu", nu), ("L", L), ("rho0", rho0), ("strip", strip)):
-        if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
+    positive_numbers(("re", re), ("nu", nu), ("L", L), ("rho0", rho0), ("strip", strip))
     scene, dx = make_channel(NAME, nx, layers, rho0, strip, L)
     umax = re * nu / L
     fx = 8.0 * nu * umax / L**2
     scene.params.update(rho0=rho0, nu=nu, U=umax, L=L, Re=re, fx=fx, g=[fx, 0.0], umax=umax)
-    scene.fluid.add_property("p", 0.0)
     return scene
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validate import particle_count, positive_numbers
 from ..particles import ParticleArray
 from ..scene import Scene, lattice
 
@@ -89,9 +90,6 @@ def errors(scene: Scene, t: float) -> dict[str, float]:
 
 
 def _check(nx, re, U, L, rho0):
-    if not isinstance(nx, (int, np.integer)) or nx < 4:
-        raise ValueError(f"nx must be an integer >= 4, got {nx!r}")
-    for name, v in (("re", re), ("U", U), ("L", L), ("rho0", rho0)):
-        if not (isinstance(v, (int, float, np.floating)) and np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
-    return int(nx), float(re), float(U), float(L), float(rho0)
+    nx = particle_count(nx)
+    positive_numbers(("re", re), ("U", U), ("L", L), ("rho0", rho0))
+    return nx, float(re), float(U), float(L), float(rho0)
