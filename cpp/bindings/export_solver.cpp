@@ -98,20 +98,23 @@ void export_system(py::module_& m, const char* name) {
           py::arg("rho0"), py::arg("p0"), release(), "Wall rho = rho0 (p/p0 + 1), after wall_bc (TVF).")
       .def("average_pressure", [](S& s) { average_pressure(s); }, release())
       .def(
-          "round_to_single",
-          [](S& s, const std::vector<std::string>& names) {
+          "round_rates",
+          [](S& s, const std::vector<std::string>& names, int bits) {
             auto& f = s.fluid();
+            if (bits < 2 || bits > 24)
+              throw std::invalid_argument("round_rates: bits must be in [2, 24], got " + std::to_string(bits));
             for (const auto& n : names) {
-              if (!f.has(n)) throw std::invalid_argument("round_to_single: fluid has no property '" + n + "'");
+              if (!f.has(n)) throw std::invalid_argument("round_rates: fluid has no property '" + n + "'");
             }
             for (const auto& n : names) {
               double* v = f.data(n);
-              for_each_particle(f.size(), [&](std::size_t i) { v[i] = static_cast<double>(static_cast<float>(v[i])); });
+              for_each_particle(f.size(), [&](std::size_t i) { v[i] = round_to_float_bits(v[i], bits); });
             }
           },
-          py::arg("names"),
-          "Round the named fluid properties to the nearest float32 value, in place (the stored "
-          "rates, so that a snapshot holds them exactly in single precision).")
+          py::arg("names"), py::arg("bits") = 24,
+          "Round the named fluid properties, in place, to the nearest float32 value with `bits` "
+          "significant bits (24: plain float32): the carried rates, so that a snapshot holds them "
+          "exactly in single precision and its shuffled bytes compress well.")
       .def(
           "tv_rates",
           [](S& s, double c0, double nu, double nu_edac, double eta2, double pb, bool subtract_average, bool edac,

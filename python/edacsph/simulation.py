@@ -37,6 +37,7 @@ _NUMERICAL_KEYS = {
     "av_alpha",
     "wall_pushes_only",
     "single_precision_rates",
+    "rate_bits",
 }
 
 
@@ -81,6 +82,9 @@ class Simulation:
     output_dir : write snapshots there (t = 0, every ``pfreq`` steps, and the end)
     max_steps : stop after this many steps even before ``tf``
     reorder_every : sort the fluid by cell every this many steps (memory locality)
+    output_fields, output_float32, xdmf : what a snapshot holds (``docs/output.md``)
+    single_precision_rates, rate_bits : the rates carried between steps are float32 values of
+        ``rate_bits`` significant bits (default 16; 24 is plain float32); False keeps float64
     """
 
     def __init__(
@@ -100,6 +104,7 @@ class Simulation:
         output_float32: bool = False,
         xdmf: bool = True,
         single_precision_rates: bool = True,
+        rate_bits: int = 16,
         _restart: dict | None = None,
         **scheme_options: Any,
     ) -> None:
@@ -138,10 +143,19 @@ class Simulation:
         if not (math.isfinite(self.dt) and self.dt > 0):
             raise ValueError(f"dt must be a positive finite number, got {dt!r}")
         self.params["dt"] = self.dt
-        # Carried rates rounded to float32 (see _round_rates): exact restarts from snapshots of
-        # up to 17 bytes a particle less; False keeps them in float64.
+        # Carried rates rounded to rate_bits significant bits of a float32 (see _round_rates):
+        # exact restarts from snapshots of up to 22 bytes a particle less; False keeps them in
+        # float64.
         self.single_precision_rates = bool(single_precision_rates)
+        if (
+            isinstance(rate_bits, bool)
+            or not isinstance(rate_bits, int)
+            or not 2 <= rate_bits <= 24
+        ):
+            raise ValueError(f"rate_bits must be an integer in [2, 24], got {rate_bits!r}")
+        self.rate_bits = rate_bits
         self.params["single_precision_rates"] = self.single_precision_rates
+        self.params["rate_bits"] = self.rate_bits
         self._allocate()
         if self.output_fields is not None:
             known = set().union(*(pa.properties for pa in scene.arrays().values()))
@@ -227,20 +241,25 @@ class Simulation:
             dt=float(params["dt"]),
             output_dir=output_dir,
             single_precision_rates=bool(params.get("single_precision_rates", False)),
+            # format-2 snapshots written before rate_bits carried plain float32 rates
+            rate_bits=int(params.get("rate_bits", 24)),
             _restart=snap,
             **kwargs,
         )
 
     # -- set-up --------------------------------------------------------------------------------
     def _round_rates(self) -> None:
-        """The rates carried to the next step are kept in single precision (each step uses its own
-        fresh rates at full precision; only the next predictor sees the rounded ones, a change of
-        6e-8 relative in an O(dt) term). A snapshot then holds them exactly in float32: an exact
-        restart costs 4 bytes per rate instead of 8. Only rates that never update momentum
+        """The rates carried to the next step are kept as float32 values of ``rate_bits``
+        significant bits (default 16). Each step uses its own fresh rates at full precision; only
+        the next predictor sees the rounded ones, in an O(dt) term that is itself half a step old:
+        a change of 2^-16 relative sits far below that lag, and below the spread of the flow's own
+        sensitivity to round-off (measured on Taylor-Green: ``docs/output.md``). A snapshot then
+        holds them exactly in float32, with a zero low byte that compresses away: an exact restart
+        costs about 2.3 bytes per rate instead of 7. Only rates that never update momentum
         directly are rounded (``Scheme.rounded_rates``), so momentum stays conserved to
         round-off."""
         if self.single_precision_rates:
-            self.system.round_to_single(self._rounded_rates)
+            self.system.round_rates(self._rounded_rates, self.rate_bits)
 
     def _allocate(self) -> None:
         dim = self.scene.dim

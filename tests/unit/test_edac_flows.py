@@ -12,35 +12,47 @@ from edacsph import cases
 
 TG = cases.get("taylor_green")
 
-# Measured with edac-tv (quintic, h = dx, c0 = 10 U), Re = 100, at the standard end time t = 2:
-#   nx = 25: decay 0.0182, l1_speed 0.0252, p_l1 0.351
-#   nx = 50: decay 0.0131, l1_speed 0.0199, p_l1 0.752  (the reference implementation: 0.0185,
-#            0.0216, 0.751 at the same settings)
-# The errors oscillate in time with the acoustic waves of the weakly compressible model (c0 = 10 U
-# is fixed, and nu_edac ~ h damps them less at finer resolution): averaged over t in [0.1, 2] the
-# decay error is 0.012 at nx = 25 and 0.026 at nx = 50, so "falling with resolution" holds at
-# t = 2, not at every time, and the pressure error does not fall at this Mach number.
-TG_BOUNDS = {25: dict(decay=0.023, l1_speed=0.032), 50: dict(decay=0.017, l1_speed=0.025)}
+# edac-tv (quintic, h = dx, c0 = 10 U), Re = 100, errors averaged over t in [1.5, 2] (every 0.05)
+# on a lattice jiggled by 1e-9 dx. Both choices make the test measure the scheme, not round-off:
+# at nx = 50 the flow amplifies any round-off difference, and on the exact lattice the moment its
+# symmetric arrangement breaks up is decided by the last bits (measured at t = 2 on the exact
+# lattice, the carried rates' precision alone moved the decay error between 0.003 and 0.017 and
+# the L1 error between 0.013 and 0.021). A 1e-9 dx jiggle sets that moment instead: six runs
+# (three seeds, two rate precisions) gave time-mean L1 errors 0.0112-0.0120 at nx = 50. nx = 25
+# does not amplify round-off (every variant gave the same errors to four digits).
+# Measured (seed 1, default options): nx = 25: decay 0.0153, l1_speed 0.0221, p_l1 0.38;
+# nx = 50: decay 0.0147, l1_speed 0.0116, p_l1 0.40; L1 order 0.93. The max-based decay error
+# hardly falls over this range (0.0106-0.0154 over the six runs at nx = 50) and the pressure error
+# does not fall at this Mach number (c0 = 10 U is fixed): both are bounded, L1 must converge.
+TG_BOUNDS = {
+    25: dict(decay=0.02, l1_speed=0.027, p_l1=0.5),
+    50: dict(decay=0.02, l1_speed=0.015, p_l1=0.5),
+}
 
 
 @pytest.fixture(scope="module")
 def tg_errors():
     out = {}
     for nx in (25, 50):
-        scene = TG.make(nx=nx)
-        sim = edacsph.Simulation(scene, "edac-tv", tf=2.0)
-        sim.run()
-        out[nx] = TG.errors(scene, sim.t)
+        scene = TG.make(nx=nx, perturb=1e-9, seed=1)
+        sim = edacsph.Simulation(scene, "edac-tv", tf=0.0)
+        samples = []
+        for t in np.linspace(1.5, 2.0, 11):
+            sim.tf = float(t)
+            sim.run()
+            samples.append(TG.errors(scene, sim.t))
+        out[nx] = {
+            k: float(np.mean([e[k] for e in samples])) for k in ("decay", "l1_speed", "p_l1")
+        }
     return out
 
 
-def test_taylor_green_errors_bounded_and_falling(tg_errors):
+def test_taylor_green_errors_bounded_and_converging(tg_errors):
     for nx, bounds in TG_BOUNDS.items():
         for key, bound in bounds.items():
             assert tg_errors[nx][key] < bound, (nx, key, tg_errors[nx][key])
-    for key in ("decay", "l1_speed"):
-        assert tg_errors[50][key] < tg_errors[25][key], key
-    assert tg_errors[50]["p_l1"] < 1.0  # pressure noise bounded (see above)
+    order = np.log2(tg_errors[25]["l1_speed"] / tg_errors[50]["l1_speed"])
+    assert order > 0.7, (order, tg_errors)  # measured 0.93
 
 
 def test_plain_edac_on_taylor_green_breaks_down():

@@ -41,6 +41,9 @@ def test_snapshot_layout_contract(tmp_path):
         for name in ("au", "av", "ap"):
             assert f["fluid"][name].dtype == np.float32, name
             np.testing.assert_array_equal(f["fluid"][name][:], scene.fluid[name])
+            # 16 significant bits by default: the low byte of every value is zero
+            assert not np.any(f["fluid"][name][:].view(np.uint32) & 0xFF), name
+            assert np.any(f["fluid"][name][:] != 0), name
         assert f["fluid"]["rho"].dtype == np.float32  # journal form: a recomputed weight
         assert f["wall"]["p"].dtype == np.float32  # the Adami pressure, recomputed
         assert np.all(f["fluid"]["h"][:] == params["h"])

@@ -9,6 +9,9 @@
 // rho for WCSPH) with their rate property names.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
@@ -67,6 +70,25 @@ void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
     const double* r = f.data(s.rate);
     for_each_particle(f.size(), [&](std::size_t i) { v[i] = v0[i] + dt * r[i]; });
   }
+}
+
+// A carried rate as stored: the nearest float32 with `bits` significant bits (2..24; ties away
+// from zero), returned as a double. Only the next step's predictor (or first kick) reads a carried
+// rate, in an O(dt) term that is itself half a step old, so 16 bits (2^-16 relative) sit far below
+// its own error; a snapshot then holds it exactly with its low byte zero. Non-finite values pass
+// through unchanged (a blow-up must stay visible).
+inline double round_to_float_bits(double v, int bits) {
+  const float f = static_cast<float>(v);
+  if (!std::isfinite(f) || bits >= 24) return static_cast<double>(f);
+  std::uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  const int drop = 24 - bits;
+  // adding half the dropped unit carries into the exponent when the mantissa overflows: still
+  // the nearest value; a result past FLT_MAX becomes inf, as float32 rounding would
+  b = (b + (std::uint32_t{1} << (drop - 1))) & ~((std::uint32_t{1} << drop) - 1);
+  float r;
+  std::memcpy(&r, &b, sizeof r);
+  return static_cast<double>(r);
 }
 
 // First non-finite value among the named properties: (property, index), or ("", -1) if all finite.

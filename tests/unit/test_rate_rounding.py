@@ -1,0 +1,70 @@
+"""The carried rates are rounded to float32 values of `rate_bits` significant bits (default 16):
+checked against an independent NumPy rounding, and the option's contract."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import edacsph
+from edacsph import cases
+
+
+def _nearest_with_bits(v: np.ndarray, bits: int) -> np.ndarray:
+    """Reference: the nearest float32 with `bits` significant bits (ties away from zero), by
+    frexp arithmetic in float64 (exact for these magnitudes)."""
+    f = v.astype(np.float32).astype(np.float64)
+    mant, exp = np.frexp(f)  # f = mant 2^exp, 0.5 <= |mant| < 1
+    scaled = mant * 2.0**bits
+    r = np.sign(scaled) * np.floor(np.abs(scaled) + 0.5)
+    return np.ldexp(r / 2.0**bits, exp)
+
+
+def _system_with_rates(values: np.ndarray):
+    scene = cases.get("taylor_green").make(nx=int(np.sqrt(len(values))))
+    sim = edacsph.Simulation(scene, "edac", tf=0.0)
+    scene.fluid["au"] = values
+    return sim, scene
+
+
+@pytest.mark.parametrize("bits", [24, 16, 12, 5])
+def test_round_rates_is_nearest_value_with_that_many_bits(bits):
+    rng = np.random.default_rng(3)
+    n = 400
+    values = rng.standard_normal(n) * 10.0 ** rng.uniform(-6, 6, n)
+    values[:4] = [0.0, -0.0, 1.0 - 2.0**-20, -(2.0 - 2.0**-18)]  # mantissa overflow into exponent
+    sim, scene = _system_with_rates(values)
+    sim.system.round_rates(["au"], bits)
+    got = scene.fluid["au"]
+    np.testing.assert_array_equal(got, _nearest_with_bits(values, bits))
+    np.testing.assert_array_equal(got, got.astype(np.float32))  # exactly a float32
+    if bits < 24:
+        assert not np.any(got.astype(np.float32).view(np.uint32) & ((1 << (24 - bits)) - 1))
+    assert np.all(np.abs(got - values) <= np.abs(values) * 2.0**-bits * (1 + 1e-7))
+
+
+def test_round_rates_keeps_non_finite_values_and_checks_its_input():
+    sim, scene = _system_with_rates(np.ones(144))
+    scene.fluid["au"][1:4] = [np.nan, np.inf, -np.inf]  # in place: the setter refuses them
+    sim.system.round_rates(["au"], 16)
+    assert np.isnan(scene.fluid["au"][1]) and scene.fluid["au"][2] == np.inf
+    assert scene.fluid["au"][3] == -np.inf
+    with pytest.raises(ValueError, match="bits must be in"):
+        sim.system.round_rates(["au"], 25)
+    with pytest.raises(ValueError, match="no property 'nope'"):
+        sim.system.round_rates(["nope"], 16)
+
+
+def test_rate_bits_option(tmp_path):
+    scene = cases.get("taylor_green").make(nx=8)
+    with pytest.raises(ValueError, match="rate_bits must be an integer"):
+        edacsph.Simulation(scene, "edac-tv", tf=0.0, rate_bits=30)
+    sim = edacsph.Simulation(
+        cases.get("taylor_green").make(nx=8), "edac-tv", tf=1e3, max_steps=3, rate_bits=24
+    )
+    sim.run()
+    assert sim.params["rate_bits"] == 24
+    au = sim.scene.fluid["au"]
+    np.testing.assert_array_equal(au, au.astype(np.float32))
+    # plain float32 rounding leaves the low byte in use
+    assert np.any(au.astype(np.float32).view(np.uint32) & 0xFF)
