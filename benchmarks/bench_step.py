@@ -54,7 +54,6 @@ def time_stages(sim: edacsph.Simulation, nsteps: int) -> dict[str, float]:
         "neighbours": lambda: s.update_neighbors(False),
         "number_density": lambda: s.number_density(True),
         "wall_bc": lambda: s.wall_bc(p["g"], False),
-        "average_pressure": lambda: s.average_pressure(),
         "tv_rates": lambda: s.tv_rates(
             p["c0"], p["nu"], p["nu_edac"], p["eta2"], p["pb"], True, True, p["g"]
         ),

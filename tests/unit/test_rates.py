@@ -181,8 +181,13 @@ def test_tv_rates(case, kernel):
     randomise(sim)
     s.wall_bc(P["g"], False)
     s.tv_rates(P["c0"], P["nu"], P["nu_edac"], P["eta2"], P["pb"], True, True, P["g"])
-    (acc, accm), (ah, ahm), (dp, dpm) = tv_reference(sim)
     f = sim.scene.fluid
+    # tv_rates finds p_avg itself (randomise left noise in pavg): the same bits as the separate
+    # average_pressure stage, which is checked against NumPy above
+    found = f["pavg"].copy()
+    s.average_pressure()
+    np.testing.assert_array_equal(found, f["pavg"])
+    (acc, accm), (ah, ahm), (dp, dpm) = tv_reference(sim)
     for a in range(sim.scene.dim):
         check(f[("au", "av")[a]], acc[:, a], accm[:, a], f"a{a}")
         check(f[("auhat", "avhat")[a]], ah[:, a], ahm[:, a], f"ahat{a}")

@@ -22,12 +22,24 @@ struct TvNames {
 template <int D>
 struct TvParams {
   double c0 = 10.0, nu = 0.0, nu_edac = 0.0, eta2 = 0.0, pb = 0.0;
-  bool subtract_average = false;  // EDAC-TV: p - p_avg in the pressure gradient
+  bool subtract_average = false;  // EDAC-TV: p - p_avg in the pressure gradient (p_avg found and kept in pavg)
   bool edac = false;              // also compute the EDAC pressure rate ap
   Vec<D> g = Vec<D>::Zero();
 };
 
 // p_avg_i = unweighted mean of p_j over every neighbour within the support, self and walls included.
+inline double average_pressure_of(const NeighborList& ff, const NeighborList& fw, bool walls, const double* p,
+                                  const double* pw, std::size_t i) {
+  double s = 0.0;
+  for (Offset k = ff.offsets[i]; k < ff.offsets[i + 1]; ++k) s += p[ff.indices[k]];
+  Offset cnt = ff.offsets[i + 1] - ff.offsets[i];
+  if (walls) {
+    for (Offset k = fw.offsets[i]; k < fw.offsets[i + 1]; ++k) s += pw[fw.indices[k]];
+    cnt += fw.offsets[i + 1] - fw.offsets[i];
+  }
+  return cnt > 0 ? s / static_cast<double>(cnt) : 0.0;
+}
+
 template <int D>
 void average_pressure(System<D>& sys) {
   auto& f = sys.fluid();
@@ -35,18 +47,7 @@ void average_pressure(System<D>& sys) {
   double* pavg = f.data("pavg");
   const bool walls = sys.has_wall();
   const double* pw = walls ? sys.wall().data("p") : p;
-  const auto& ff = sys.ff();
-  const auto& fw = sys.fw();
-  for_each_particle(f.size(), [&](std::size_t i) {
-    double s = 0.0;
-    for (Offset k = ff.offsets[i]; k < ff.offsets[i + 1]; ++k) s += p[ff.indices[k]];
-    Offset cnt = ff.offsets[i + 1] - ff.offsets[i];
-    if (walls) {
-      for (Offset k = fw.offsets[i]; k < fw.offsets[i + 1]; ++k) s += pw[fw.indices[k]];
-      cnt += fw.offsets[i + 1] - fw.offsets[i];
-    }
-    pavg[i] = cnt > 0 ? s / static_cast<double>(cnt) : 0.0;
-  });
+  for_each_particle(f.size(), [&](std::size_t i) { pavg[i] = average_pressure_of(sys.ff(), sys.fw(), walls, p, pw, i); });
 }
 
 template <int D, class K>
@@ -61,7 +62,7 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
   const double* rho = f.data("rho");
   const double* p = f.data("p");
   const double* sig = f.data("sigma");
-  const double* pavg = P.subtract_average ? f.data("pavg") : nullptr;
+  double* pavg = P.subtract_average ? f.data("pavg") : nullptr;
   const auto au = mcols<D>(f, Names<D>::acc);
   const auto ah = mcols<D>(f, TvNames<D>::ahat);
   double* ap = P.edac ? f.data("ap") : nullptr;
@@ -127,7 +128,9 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
       const Vec<D> xi = load<D>(xf, i);
       const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
       const double rhoi = rho[i], pi = p[i], Vi = 1.0 / sig[i];
-      const double pa = pavg ? pavg[i] : 0.0;
+      // The neighbour average of p (Ramachandran & Puri's p_avg) over this row, here rather than in
+      // a pass of its own: the row's indices and p_j are then read from cache for the terms below.
+      const double pa = pavg ? (pavg[i] = average_pressure_of(ff, fw, walls, p, pw, i)) : 0.0;
       const double inv_mi = 1.0 / m[i];
       // A_i = rho_i u_i (x) (uhat_i - u_i), as scalars (a matrix read in the loop stops GCC
       // from vectorising it).

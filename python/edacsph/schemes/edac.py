@@ -169,7 +169,7 @@ class EDACTV(EDAC):
         p = self.p
         system.number_density(set_rho=True)
         system.wall_bc(p["g"], False)
-        system.average_pressure()
+        # tv_rates finds the neighbour average of p (pavg) itself, row by row
         system.tv_rates(p["c0"], p["nu"], p["nu_edac"], p["eta2"], p["pb"], True, True, p["g"])
 
     def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
