@@ -108,7 +108,7 @@ void export_system(py::module_& m, const char* name) {
             }
             for (const auto& n : names) {
               double* v = f.data(n);
-              for_each_particle(f.size(), [&](std::size_t i) { v[i] = round_to_float_bits(v[i], bits); });
+              for_each_particle_simd(f.size(), [=](std::size_t i) { v[i] = round_to_float_bits(v[i], bits); });
             }
           },
           py::arg("names"), py::arg("bits") = 24,

@@ -25,6 +25,23 @@ struct ScalarVar {
 };
 
 template <int D>
+void pec_scalars(ParticleArray<D>& f, double s, const std::vector<ScalarVar>& scalars, bool predict) {
+  for (const auto& sv : scalars) {
+    double* v = f.data(sv.value);
+    double* v0 = f.data(sv.saved);
+    const double* r = f.data(sv.rate);
+    if (predict) {
+      for_each_particle_simd(f.size(), [=](std::size_t i) {
+        v0[i] = v[i];
+        v[i] = v[i] + s * r[i];
+      });
+    } else {
+      for_each_particle_simd(f.size(), [=](std::size_t i) { v[i] = v0[i] + s * r[i]; });
+    }
+  }
+}
+
+template <int D>
 void pec_predict(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& scalars) {
   const auto x = f.positions();
   const auto u = f.velocities();
@@ -32,23 +49,18 @@ void pec_predict(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
   const auto x0 = mcols<D>(f, Names<D>::x0);
   const auto u0 = mcols<D>(f, Names<D>::u0);
   const double hdt = 0.5 * dt;
-  for_each_particle(f.size(), [&](std::size_t i) {
-    for (int d = 0; d < D; ++d) {
-      x0[d][i] = x[d][i];
-      u0[d][i] = u[d][i];
-      x[d][i] = x0[d][i] + hdt * u0[d][i];
-      u[d][i] = u0[d][i] + hdt * a[d][i];
-    }
-  });
-  for (const auto& s : scalars) {
-    double* v = f.data(s.value);
-    double* v0 = f.data(s.saved);
-    const double* r = f.data(s.rate);
-    for_each_particle(f.size(), [&](std::size_t i) {
-      v0[i] = v[i];
-      v[i] = v0[i] + hdt * r[i];
+  for (int d = 0; d < D; ++d) {
+    double *xd = x[d], *ud = u[d], *x0d = x0[d], *u0d = u0[d];
+    const double* ad = a[d];
+    for_each_particle_simd(f.size(), [=](std::size_t i) {
+      const double xi = xd[i], ui = ud[i];
+      x0d[i] = xi;
+      u0d[i] = ui;
+      xd[i] = xi + hdt * ui;
+      ud[i] = ui + hdt * ad[i];
     });
   }
+  pec_scalars(f, hdt, scalars, true);
 }
 
 template <int D>
@@ -58,18 +70,15 @@ void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
   const auto a = cols<D>(f, Names<D>::acc);
   const auto x0 = cols<D>(f, Names<D>::x0);
   const auto u0 = cols<D>(f, Names<D>::u0);
-  for_each_particle(f.size(), [&](std::size_t i) {
-    for (int d = 0; d < D; ++d) {
-      x[d][i] = x0[d][i] + dt * u[d][i];  // u is the midpoint velocity here
-      u[d][i] = u0[d][i] + dt * a[d][i];
-    }
-  });
-  for (const auto& s : scalars) {
-    double* v = f.data(s.value);
-    const double* v0 = f.data(s.saved);
-    const double* r = f.data(s.rate);
-    for_each_particle(f.size(), [&](std::size_t i) { v[i] = v0[i] + dt * r[i]; });
+  for (int d = 0; d < D; ++d) {
+    double *xd = x[d], *ud = u[d];
+    const double *x0d = x0[d], *u0d = u0[d], *ad = a[d];
+    for_each_particle_simd(f.size(), [=](std::size_t i) {
+      xd[i] = x0d[i] + dt * ud[i];  // u is the midpoint velocity here
+      ud[i] = u0d[i] + dt * ad[i];
+    });
   }
+  pec_scalars(f, dt, scalars, false);
 }
 
 // A carried rate as stored: the nearest float32 with `bits` significant bits (2..24; ties away
@@ -79,25 +88,34 @@ void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
 // through unchanged (a blow-up must stay visible).
 inline double round_to_float_bits(double v, int bits) {
   const float f = static_cast<float>(v);
-  if (!std::isfinite(f) || bits >= 24) return static_cast<double>(f);
   std::uint32_t b;
   std::memcpy(&b, &f, sizeof b);
-  const int drop = 24 - bits;
+  const int drop = 24 - bits;  // 0 (plain float32) .. 22
+  const std::uint32_t half = drop > 0 ? std::uint32_t{1} << (drop - 1) : 0u;
+  const std::uint32_t mask = ~((std::uint32_t{1} << drop) - 1u);
   // adding half the dropped unit carries into the exponent when the mantissa overflows: still
   // the nearest value; a result past FLT_MAX becomes inf, as float32 rounding would
-  b = (b + (std::uint32_t{1} << (drop - 1))) & ~((std::uint32_t{1} << drop) - 1);
-  float r;
-  std::memcpy(&r, &b, sizeof r);
-  return static_cast<double>(r);
+  const bool finite = (b & 0x7F800000u) != 0x7F800000u;
+  const std::uint32_t r = finite ? (b + half) & mask : b;
+  float out;
+  std::memcpy(&out, &r, sizeof out);
+  return static_cast<double>(out);
 }
 
 // First non-finite value among the named properties: (property, index), or ("", -1) if all finite.
 template <int D>
 std::pair<std::string, std::int64_t> first_non_finite(const ParticleArray<D>& pa, const std::vector<std::string>& props) {
+  const auto n = static_cast<std::int64_t>(pa.size());
   for (const auto& name : props) {
     const double* v = pa.data(name);
-    for (std::size_t i = 0; i < pa.size(); ++i)
-      if (!std::isfinite(v[i])) return {name, static_cast<std::int64_t>(i)};
+    // A vectorised screen first (v * 0 is NaN exactly for NaN and +-inf); the index search only
+    // for a property that failed it.
+    double screen = 0.0;
+#pragma omp parallel for simd schedule(static) reduction(+ : screen)
+    for (std::int64_t i = 0; i < n; ++i) screen += v[i] * 0.0;
+    if (!std::isnan(screen)) continue;
+    for (std::int64_t i = 0; i < n; ++i)
+      if (!std::isfinite(v[i])) return {name, i};
   }
   return {"", -1};
 }
@@ -119,26 +137,31 @@ void pec_tv_step(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
   const auto x0 = mcols<D>(f, Names<D>::x0);
   const auto u0 = mcols<D>(f, Names<D>::u0);
   const double s = predict ? 0.5 * dt : dt;
-  for_each_particle(f.size(), [&](std::size_t i) {
-    for (int d = 0; d < D; ++d) {
-      if (predict) {
-        x0[d][i] = x[d][i];
-        u0[d][i] = u[d][i];
-      }
-      u[d][i] = u0[d][i] + s * a[d][i];
-      uh[d][i] = u[d][i] + s * ah[d][i];
-      x[d][i] = x0[d][i] + s * uh[d][i];
+  for (int d = 0; d < D; ++d) {
+    double *xd = x[d], *ud = u[d], *uhd = uh[d], *x0d = x0[d], *u0d = u0[d];
+    const double *ad = a[d], *ahd = ah[d];
+    if (predict) {
+      for_each_particle_simd(f.size(), [=](std::size_t i) {
+        const double xs = xd[i], us = ud[i];
+        x0d[i] = xs;
+        u0d[i] = us;
+        const double un = us + s * ad[i];
+        const double uhn = un + s * ahd[i];
+        ud[i] = un;
+        uhd[i] = uhn;
+        xd[i] = xs + s * uhn;
+      });
+    } else {
+      for_each_particle_simd(f.size(), [=](std::size_t i) {
+        const double un = u0d[i] + s * ad[i];
+        const double uhn = un + s * ahd[i];
+        ud[i] = un;
+        uhd[i] = uhn;
+        xd[i] = x0d[i] + s * uhn;
+      });
     }
-  });
-  for (const auto& sv : scalars) {
-    double* v = f.data(sv.value);
-    double* v0 = f.data(sv.saved);
-    const double* r = f.data(sv.rate);
-    for_each_particle(f.size(), [&](std::size_t i) {
-      if (predict) v0[i] = v[i];
-      v[i] = v0[i] + s * r[i];
-    });
   }
+  pec_scalars(f, s, scalars, predict);
 }
 
 // Kick-drift-kick with transport velocity (Adami, Hu & Adams 2013, eqs. 14-17), two halves around
@@ -153,15 +176,21 @@ void kdk_tv_step(ParticleArray<D>& f, double dt, bool first) {
   const auto ah = cols<D>(f, std::array<const char*, 3>{"auhat", "avhat", "awhat"});
   const auto uh = mcols<D>(f, std::array<const char*, 3>{"uhat", "vhat", "what"});
   const double hdt = 0.5 * dt;
-  for_each_particle(f.size(), [&](std::size_t i) {
-    for (int d = 0; d < D; ++d) {
-      u[d][i] += hdt * a[d][i];
-      if (first) {
-        uh[d][i] = u[d][i] + hdt * ah[d][i];
-        x[d][i] += dt * uh[d][i];
-      }
+  for (int d = 0; d < D; ++d) {
+    double *xd = x[d], *ud = u[d], *uhd = uh[d];
+    const double *ad = a[d], *ahd = ah[d];
+    if (first) {
+      for_each_particle_simd(f.size(), [=](std::size_t i) {
+        const double un = ud[i] + hdt * ad[i];
+        const double uhn = un + hdt * ahd[i];
+        ud[i] = un;
+        uhd[i] = uhn;
+        xd[i] = xd[i] + dt * uhn;
+      });
+    } else {
+      for_each_particle_simd(f.size(), [=](std::size_t i) { ud[i] = ud[i] + hdt * ad[i]; });
     }
-  });
+  }
 }
 
 }  // namespace edacsph

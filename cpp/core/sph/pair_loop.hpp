@@ -30,6 +30,15 @@ void for_each_particle(std::size_t n, Body&& body) {
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) body(static_cast<std::size_t>(i));
 }
 
+// for_each_particle for elementwise updates whose iterations touch only their own index: the loop is
+// also declared SIMD, so it vectorises without the compiler having to prove that the property
+// columns do not alias.
+template <class Body>
+void for_each_particle_simd(std::size_t n, Body&& body) {
+#pragma omp parallel for simd schedule(static)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) body(static_cast<std::size_t>(i));
+}
+
 template <int D>
 inline Vec<D> load(const std::array<const double*, D>& cols, std::size_t i) {
   Vec<D> v;
