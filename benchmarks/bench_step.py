@@ -51,7 +51,7 @@ def time_stages(sim: edacsph.Simulation, nsteps: int) -> dict[str, float]:
     sc = sim.scheme._SCALARS
     stages = {
         "predict": lambda: s.pec_tv_step(dt, sc, True),
-        "neighbours": lambda: s.update_neighbors(False),
+        "neighbours+fluid density": lambda: s.update_neighbors(False, True),
         "number_density": lambda: s.number_density(True),
         "wall_bc": lambda: s.wall_bc(p["g"], False),
         "tv_rates": lambda: s.tv_rates(

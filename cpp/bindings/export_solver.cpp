@@ -48,7 +48,10 @@ void export_system(py::module_& m, const char* name) {
            py::arg("fluid"), py::arg("wall").none(true), py::arg("lo"), py::arg("hi"), py::arg("periodic"),
            py::arg("kernel"), py::arg("h"), py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
       .def_property_readonly("radius", &S::radius)
-      .def("update_neighbors", &S::update_neighbors, py::arg("reorder") = false, release())
+      .def("update_neighbors", &S::update_neighbors, py::arg("reorder") = false, py::arg("fluid_density") = false,
+           release(),
+           "Rebuild the neighbour lists (reorder: sort the fluid by cell first); fluid_density: also sum "
+           "the fluid-fluid number density, used by the next number_density call.")
       .def("walls_changed", &S::walls_changed)
       .def(
           "number_density",

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #if defined(__AVX512F__)
@@ -103,6 +104,7 @@ struct Candidates {
   std::vector<double> x;  // D runs of `cap` values
   std::vector<PIndex> id;
   std::vector<std::int32_t> keep;
+  std::vector<double> r2, kept_r2;  // squared distances of every / of the kept candidates (row sums)
   std::size_t n = 0, cap = 0;
 };
 #if defined(__GNUC__)
@@ -122,6 +124,8 @@ void gather_candidates(const CellList<D>& cells, const Stencil& st, Candidates& 
     c.x.resize(D * c.cap);
     c.id.resize(c.cap);
     c.keep.resize(c.cap);
+    c.r2.resize(c.cap);
+    c.kept_r2.resize(c.cap);
   }
   const auto& order = cells.order();
   std::size_t o = 0;
@@ -135,15 +139,18 @@ void gather_candidates(const CellList<D>& cells, const Stencil& st, Candidates& 
   c.n = total;
 }
 
-// out <- the id[t] with keep[t] != 0, in order; returns how many. out must have room for n.
+// out <- the id[t] with keep[t] != 0, in order; returns how many. out must have room for n (entries
+// past the returned count may be overwritten).
 inline std::size_t compact(const PIndex* id, const std::int32_t* keep, std::size_t n, PIndex* out) {
   std::size_t m = 0, t = 0;
 #if defined(__AVX512F__)
-  // 16 candidates per step: a mask from the flags, the kept ids stored contiguously.
+  // 16 candidates per step: a mask from the flags, the kept ids packed in a register and stored
+  // whole (a compressing store to memory is several times slower on Intel cores); the lanes past
+  // the kept ones are overwritten by the next step. m + 16 <= t + 16 <= n: within out's room.
   for (; t + 16 <= n; t += 16) {
     const __m512i k = _mm512_loadu_si512(keep + t);
     const __mmask16 mk = _mm512_test_epi32_mask(k, k);
-    _mm512_mask_compressstoreu_epi32(out + m, mk, _mm512_loadu_si512(id + t));
+    _mm512_storeu_si512(out + m, _mm512_maskz_compress_epi32(mk, _mm512_loadu_si512(id + t)));
     m += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mk)));
   }
 #endif
@@ -154,17 +161,37 @@ inline std::size_t compact(const PIndex* id, const std::int32_t* keep, std::size
   return m;
 }
 
+// out <- the r2[t] with keep[t] != 0, in order (the companion of compact for the row sums); out
+// must have room for n.
+inline void compact_r2(const double* r2, const std::int32_t* keep, std::size_t n, double* out) {
+  std::size_t m = 0, t = 0;
+#if defined(__AVX512F__)
+  for (; t + 8 <= n; t += 8) {
+    const __m256i k = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(keep + t));
+    const __mmask8 mk = _mm512_cmpneq_epi64_mask(_mm512_cvtepi32_epi64(k), _mm512_setzero_si512());
+    _mm512_storeu_pd(out + m, _mm512_maskz_compress_pd(mk, _mm512_loadu_pd(r2 + t)));  // as compact
+    m += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(mk)));
+  }
+#endif
+  for (; t < n; ++t) {  // branch-free
+    out[m] = r2[t];
+    m += static_cast<std::size_t>(keep[t]);
+  }
+}
+
 // Append to `out` the indices of the candidates within the radius of xi (strictly), in candidate
 // order; with EXCL, also drop the candidate whose index is `self`. Returns how many were kept.
+// With R2, their squared distances also go to c.kept_r2, in the same order.
 // The distance is computed exactly as CellList::distance2 (minimum image on the axes in IMG), so
 // the list is bitwise the one a candidate-by-candidate test gives.
-template <int D, unsigned IMG, bool EXCL>
+template <int D, unsigned IMG, bool EXCL, bool R2>
 std::size_t select_within(Candidates& c, const std::array<double, D>& xi, const std::array<double, D>& L,
                           double r2max, PIndex self, PIndex* out) {
   const std::size_t n = c.n;
   const double* x = c.x.data();
   const PIndex* id = c.id.data();
   std::int32_t* keep = c.keep.data();
+  double* r2s = c.r2.data();
   const std::size_t cap = c.cap;
 #pragma omp simd
   for (std::size_t t = 0; t < n; ++t) {
@@ -179,26 +206,28 @@ std::size_t select_within(Candidates& c, const std::array<double, D>& xi, const 
     bool ok = r2 < r2max;
     if constexpr (EXCL) ok = ok && id[t] != self;
     keep[t] = ok ? 1 : 0;
+    if constexpr (R2) r2s[t] = r2;
   }
+  if constexpr (R2) compact_r2(r2s, keep, n, c.kept_r2.data());
   return compact(id, keep, n, out);
 }
 
-template <int D, bool EXCL>
+template <int D, bool EXCL, bool R2 = false>
 std::size_t select_dispatch(unsigned image, Candidates& c, const std::array<double, D>& xi,
                             const std::array<double, D>& L, double r2max, PIndex self, PIndex* out) {
   switch (image) {
-    case 0: return select_within<D, 0, EXCL>(c, xi, L, r2max, self, out);
-    case 1: return select_within<D, 1, EXCL>(c, xi, L, r2max, self, out);
-    case 2: return select_within<D, 2, EXCL>(c, xi, L, r2max, self, out);
-    case 3: return select_within<D, 3, EXCL>(c, xi, L, r2max, self, out);
+    case 0: return select_within<D, 0, EXCL, R2>(c, xi, L, r2max, self, out);
+    case 1: return select_within<D, 1, EXCL, R2>(c, xi, L, r2max, self, out);
+    case 2: return select_within<D, 2, EXCL, R2>(c, xi, L, r2max, self, out);
+    case 3: return select_within<D, 3, EXCL, R2>(c, xi, L, r2max, self, out);
     default: break;
   }
   if constexpr (D == 3) {
     switch (image) {
-      case 4: return select_within<D, 4, EXCL>(c, xi, L, r2max, self, out);
-      case 5: return select_within<D, 5, EXCL>(c, xi, L, r2max, self, out);
-      case 6: return select_within<D, 6, EXCL>(c, xi, L, r2max, self, out);
-      default: return select_within<D, 7, EXCL>(c, xi, L, r2max, self, out);
+      case 4: return select_within<D, 4, EXCL, R2>(c, xi, L, r2max, self, out);
+      case 5: return select_within<D, 5, EXCL, R2>(c, xi, L, r2max, self, out);
+      case 6: return select_within<D, 6, EXCL, R2>(c, xi, L, r2max, self, out);
+      default: return select_within<D, 7, EXCL, R2>(c, xi, L, r2max, self, out);
     }
   }
   return 0;
@@ -243,6 +272,29 @@ std::array<double, D> box_lengths(const Box<D>& box) {
   return L;
 }
 
+// a[0..n) <- its inclusive prefix sums, in parallel: each thread scans one contiguous chunk, then
+// adds the total of the chunks before it. Integer sums are exact, so any split gives the same result.
+inline void inclusive_scan_parallel(Offset* a, std::size_t n) {
+  const auto nn = static_cast<std::int64_t>(n);
+  std::vector<Offset> chunk_total;
+#pragma omp parallel
+  {
+    const int nt = num_threads(), t = thread_num();
+#pragma omp single
+    chunk_total.assign(static_cast<std::size_t>(nt) + 1, 0);
+    const std::int64_t b = nn * t / nt, e = nn * (t + 1) / nt;
+    Offset run = 0;
+    for (std::int64_t i = b; i < e; ++i) a[i] = run += a[i];
+    chunk_total[static_cast<std::size_t>(t) + 1] = run;
+#pragma omp barrier
+#pragma omp single
+    for (int k = 0; k < nt; ++k) chunk_total[static_cast<std::size_t>(k) + 1] += chunk_total[static_cast<std::size_t>(k)];
+    const Offset add = chunk_total[static_cast<std::size_t>(t)];
+    if (add != 0)
+      for (std::int64_t i = b; i < e; ++i) a[i] += add;
+  }
+}
+
 }  // namespace detail
 
 // Every j with |x_i - x_j| < radius (minimum image), for each particle i in input order; i itself is
@@ -252,8 +304,15 @@ std::array<double, D> box_lengths(const Box<D>& box) {
 // All particles of a cell share their candidates: the stencil is gathered once per cell into a
 // contiguous buffer, and each particle's row is a vectorised distance test over it followed by a
 // branch-free compaction. Work buffers live in the cell list's scratch and are reused.
-template <int D>
-void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborList& out) {
+//
+// `row_done`, if given, is called as row_done(i, r2, m) for each row as it is found, from the
+// thread that found it: i the particle (input order), r2 the squared distances of its m entries in
+// row order (a kernel sum over them is then a row sum without a second pass over the list).
+struct NoRowFn {};
+
+template <int D, class RowFn = NoRowFn>
+void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborList& out, RowFn&& row_done = {}) {
+  constexpr bool kR2 = !std::is_same_v<std::decay_t<RowFn>, NoRowFn>;
   const std::size_t n = cells.size();
   const double r2max = cells.radius() * cells.radius();
   const std::size_t nblocks = (n + detail::kRowBlock - 1) / detail::kRowBlock;
@@ -283,19 +342,26 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
       PIndex* dst = detail::reserve_part(part, used + cand.n) + used;
       std::array<double, D> xi{};
       for (int a = 0; a < D; ++a) xi[a] = cells.sorted_coords(a)[k];
-      used += include_self ? detail::select_dispatch<D, false>(st.image, cand, xi, L, r2max, 0, dst)
-                           : detail::select_dispatch<D, true>(st.image, cand, xi, L, r2max, order[k], dst);
+      const std::size_t m = include_self
+                                ? detail::select_dispatch<D, false, kR2>(st.image, cand, xi, L, r2max, 0, dst)
+                                : detail::select_dispatch<D, true, kR2>(st.image, cand, xi, L, r2max, order[k], dst);
+      if constexpr (kR2) row_done(static_cast<std::size_t>(order[k]), cand.kept_r2.data(), m);
+      used += m;
     }
     sc.used[static_cast<std::size_t>(b)] = static_cast<Offset>(used);
   }
-  // Row lengths in input order, then offsets, then copy each row to its place.
-  out.offsets.assign(n + 1, 0);
-  for (std::size_t k = 0; k < n; ++k) {
+  // Row lengths in input order (order is a permutation: every entry is written), then offsets,
+  // then copy each row to its place.
+  out.offsets.resize(n + 1);
+  out.offsets[0] = 0;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t kk = 0; kk < static_cast<std::int64_t>(n); ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     const std::size_t b = k / detail::kRowBlock;
     const Offset end = (k + 1 < n && (k + 1) / detail::kRowBlock == b) ? sc.row_start[k + 1] : sc.used[b];
     out.offsets[static_cast<std::size_t>(order[k]) + 1] = end - sc.row_start[k];
   }
-  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+  detail::inclusive_scan_parallel(out.offsets.data() + 1, n);
   out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
 #pragma omp parallel for schedule(static)
   for (std::int64_t kk = 0; kk < static_cast<std::int64_t>(n); ++kk) {
@@ -319,7 +385,8 @@ void build_query_list(const CellList<D>& cells, const CCols<D>& tgt, std::size_t
   auto& sc = lease.get();
   if (sc.parts.size() < nblocks) sc.parts.resize(nblocks);
   sc.used.assign(nblocks, 0);
-  out.offsets.assign(n + 1, 0);
+  out.offsets.resize(n + 1);  // every row's length is written below
+  out.offsets[0] = 0;
   const Box<D>& box = cells.box();
   const std::array<double, D> L = detail::box_lengths(box);
 #pragma omp parallel for schedule(dynamic, 1)
@@ -347,7 +414,7 @@ void build_query_list(const CellList<D>& cells, const CCols<D>& tgt, std::size_t
     }
     sc.used[static_cast<std::size_t>(b)] = static_cast<Offset>(used);
   }
-  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+  detail::inclusive_scan_parallel(out.offsets.data() + 1, n);
   out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
 #pragma omp parallel for schedule(static)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(nblocks); ++b) {

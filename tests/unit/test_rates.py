@@ -172,6 +172,34 @@ def tv_reference(sim):
 
 
 @pytest.mark.parametrize(
+    "case,kernel", [("taylor_green", "quintic"), ("poiseuille", "cubic"), ("couette", "wendland2")]
+)
+def test_number_density_summed_during_the_neighbour_build(case, kernel):
+    """update_neighbors(.., fluid_density=True) sums the fluid-fluid kernel weights while building
+    the list; the next number_density adds the walls to them. Same sums as the separate pass (to
+    round-off: the distances come from the build's own difference), and only once: a second
+    number_density call sums over the list again."""
+    sim = edacsph.Simulation(scene(case), "edac-tv", tf=1.0, kernel=kernel)
+    s, f = sim.system, sim.scene.fluid
+    s.update_neighbors(False)
+    s.number_density(True)
+    separate = f["sigma"].copy()
+    s.update_neighbors(False, True)
+    f["sigma"] = np.zeros(len(f))
+    s.number_density(True)
+    np.testing.assert_allclose(f["sigma"], separate, rtol=1e-14, atol=0)
+    np.testing.assert_array_equal(f["rho"], f["m"] * f["sigma"])
+    # used once: move the fluid (without a new list) and the next call sees the new positions
+    f["x"] = f["x"] + 1e-3 * sim.scene.dx
+    s.number_density(True)
+    moved = f["sigma"].copy()
+    s.update_neighbors(False)  # same lists (the shift is tiny), no build-time sums
+    s.number_density(True)
+    np.testing.assert_array_equal(moved, f["sigma"])
+    assert not np.array_equal(moved, separate)
+
+
+@pytest.mark.parametrize(
     "case,kernel", [("taylor_green", "quintic"), ("poiseuille", "cubic"), ("couette", "wendland4")]
 )
 def test_tv_rates(case, kernel):

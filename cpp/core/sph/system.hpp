@@ -80,14 +80,34 @@ class System {
   }
 
   // Rebuild every neighbour list; with `reorder`, first sort the fluid by cell (all properties move).
-  void update_neighbors(bool reorder) {
+  // With `fluid_density`, the fluid-fluid part of the number density, sum_j W_ij, is summed while
+  // the list is built (the distances are at hand there) and kept for the next number_density call,
+  // which then only adds the walls: one pass over the list and the positions per step fewer.
+  void update_neighbors(bool reorder, bool fluid_density = false) {
     wrap_fluid();
     fcells_.build(box_, radius_, fluid_->cpositions(), fluid_->size());
     if (reorder) {
       fluid_->permute(fcells_.order().data(), fluid_->size());
       fcells_.build(box_, radius_, fluid_->cpositions(), fluid_->size());
     }
-    build_neighbor_list(fcells_, true, ff_);
+    ff_sigma_ready_ = false;
+    if (fluid_density) {
+      ff_sigma_.resize(fluid_->size());
+      double* out = ff_sigma_.data();
+      with_kernel<D>(kernel_, h_, [&](const auto& kern) {
+        build_neighbor_list(fcells_, true, ff_, [&kern, out](std::size_t i, const double* r2, std::size_t m) {
+          RowScratch& rs = thread_row_scratch();
+          rs.ensure(m, 1);
+          double* w = rs.field(0);
+#pragma omp simd
+          for (std::size_t t = 0; t < m; ++t) w[t] = kern.W(std::sqrt(r2[t]));
+          out[i] = ordered_sum(0.0, w, m);
+        });
+      });
+      ff_sigma_ready_ = true;
+    } else {
+      build_neighbor_list(fcells_, true, ff_);
+    }
     if (has_wall()) {
       if (!walls_built_) {
         wcells_.build(box_, radius_, wall_->cpositions(), wall_->size());
@@ -114,7 +134,8 @@ class System {
   void walls_changed() { walls_built_ = false; }
 
   // sigma = sum_j W_ij over fluid and walls, for fluid and (with `wall_sigma`, if any) wall
-  // particles; rho = m sigma for the fluid when `set_rho`. Wall density is left as it is.
+  // particles; rho = m sigma for the fluid when `set_rho`. Wall density is left as it is. Right
+  // after update_neighbors(.., true) the fluid-fluid sums found there are used (once).
   template <class K>
   void number_density(const K& kern, bool set_rho, bool wall_sigma = true) {
     auto& f = *fluid_;
@@ -124,9 +145,12 @@ class System {
     const double* m = f.data("m");
     const bool walls = has_wall();
     const auto xw = walls ? wall_->cpositions() : xf;
+    // the fluid-fluid sums of the last update_neighbors(.., true), once
+    const double* built = ff_sigma_ready_ && ff_sigma_.size() == f.size() ? ff_sigma_.data() : nullptr;
+    ff_sigma_ready_ = false;
     for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
       const Vec<D> xi = load<D>(xf, i);
-      double s = row_kernel_sum(box_, ff_, i, xi, xf, kern, rs, 0.0);
+      double s = built ? built[i] : row_kernel_sum(box_, ff_, i, xi, xf, kern, rs, 0.0);
       if (walls) s = row_kernel_sum(box_, fw_, i, xi, xw, kern, rs, s);
       sig[i] = s;
       if (rho) rho[i] = m[i] * s;
@@ -178,6 +202,8 @@ class System {
   CellList<D> fcells_, wcells_;
   NeighborList ff_, fw_, wf_, ww_;
   bool walls_built_ = false;
+  std::vector<double> ff_sigma_;  // fluid-fluid sum_j W_ij found by update_neighbors(.., true)
+  bool ff_sigma_ready_ = false;
   std::vector<std::vector<double>> work_;
 };
 

@@ -108,7 +108,8 @@ class EDAC(Scheme):
 
     def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
         system.pec_predict(dt, self._SCALARS)
-        system.update_neighbors(reorder)
+        # the journal form's number density is summed while the list is built
+        system.update_neighbors(reorder, self.form == "journal")
         self.evaluate(system, t + 0.5 * dt)
         system.pec_correct(dt, self._SCALARS)
 
@@ -174,6 +175,6 @@ class EDACTV(EDAC):
 
     def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
         system.pec_tv_step(dt, self._SCALARS, True)
-        system.update_neighbors(reorder)
+        system.update_neighbors(reorder, True)  # with the fluid number density
         self.evaluate(system, t + 0.5 * dt)
         system.pec_tv_step(dt, self._SCALARS, False)

@@ -125,6 +125,6 @@ class TVF(Scheme):
 
     def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
         system.kdk_tv_step(dt, True)  # kick to n+1/2, transport velocity, drift to n+1
-        system.update_neighbors(reorder)
+        system.update_neighbors(reorder, True)  # with the fluid number density
         self.evaluate(system, t + dt)
         system.kdk_tv_step(dt, False)  # kick to n+1 with the new rates
