@@ -5,7 +5,10 @@ second, peak memory (max RSS of the process that ran it, one subprocess per run)
 against the exact or reference solution (the case's own ``errors(scene, t)``). With PySPH
 available, the matching PySPH scheme runs on the same case at the same settings (quintic kernel,
 h = dx, c0 = 10 U, the same dt, tf and nx), alternating with edacsph run by run, and its final
-snapshot is scored with the same ``errors()`` function.
+snapshot is scored with the same ``errors()`` function. The cavity is scored on both codes'
+centreline profiles averaged over their last five outputs, 0.5 apart (``CAVITY_AVERAGE``; the
+same steps for both), since one snapshot of that still-moving flow scores the moment as much as
+the scheme; the one-snapshot errors are kept as ``rms_last``/``max_last``.
 
     python benchmarks/suite.py                                  # quick default sweep
     python benchmarks/suite.py --cases taylor_green --schemes edac-tv wcsph --nx 25 50 \\
@@ -97,6 +100,51 @@ COMMON = dict(kernel="quintic", hdx=1.0, c0_factor=10.0)
 
 
 # -- small helpers -------------------------------------------------------------------------------
+#: The cavity is scored on its centreline profiles averaged over the last ``last`` outputs,
+#: ``every`` apart in simulated time, for both codes: at t = 10 the Re = 100 flow still moves, and
+#: one snapshot scores the moment as much as the scheme (measured: at nx = 25 edacsph's one-snapshot
+#: RMS error moved between 0.0099 and 0.025 with the number of wall layers alone).
+CAVITY_AVERAGE = dict(last=5, every=0.5)
+
+
+def sample_steps(tf: float, dt: float, every: float, last: int) -> tuple[int, list[int]]:
+    """Output frequency in steps for outputs ``every`` apart, and the step counts of the last
+    ``last`` outputs a run to ``tf`` makes (multiples of it, and the final step), as PySPH's
+    solver writes them and as edacsph's loop counts its steps."""
+    pfreq = max(1, round(every / dt))
+    t, n = 0.0, 0
+    while t < tf * (1 - 1e-12):  # edacsph's loop: the last step lands on tf
+        t += min(dt, tf - t)
+        n += 1
+    steps = [k for k in range(pfreq, n, pfreq)] + [n]
+    return pfreq, steps[-last:]
+
+
+def cavity_average_errors(states: list[dict[str, Any]], spec: dict[str, Any]) -> dict[str, float]:
+    """Ghia errors of the mean centreline profiles over several states ({array: {prop: values}}),
+    read with h = dx and the quintic kernel as the case's errors() does; ``spread`` is the largest
+    change of u or v across them (relative to U), ``n_avg`` how many were averaged."""
+    import numpy as np
+
+    from edacsph import cases
+    from edacsph.analysis.cavity import centreline_profiles, ghia_errors
+
+    ref = cases.get("cavity").make(**spec["make"])
+    P = ref.params
+    profs = [
+        centreline_profiles(st, h=ref.dx, kernel="quintic", L=P["L"], U=P["U"]) for st in states
+    ]
+    u = np.array([q["u"] for q in profs])
+    v = np.array([q["v"] for q in profs])
+    mean = dict(profs[-1], u=u.mean(axis=0), v=v.mean(axis=0))
+    out = {k: float(val) for k, val in ghia_errors(mean, P["Re"]).items()}
+    out["spread"] = float(max(np.ptp(u, axis=0).max(), np.ptp(v, axis=0).max()) / P["U"])
+    out["n_avg"] = float(len(states))
+    last = ghia_errors(profs[-1], P["Re"])
+    out["rms_last"], out["max_last"] = float(last["rms"]), float(last["max"])
+    return out
+
+
 def _per_case(
     tokens: list[str] | None, cast, defaults: dict[str, Any], cases: list[str], flag: str
 ) -> dict[str, list]:
@@ -225,6 +273,7 @@ def edacsph_setup(case_name: str, scheme_name: str, nx: int, native: bool) -> di
         lx=float(scene.hi[0] - scene.lo[0]),
         n_fluid=len(scene.fluid),
         n_wall=0 if scene.wall is None else len(scene.wall),
+        average=case_name == "cavity",
     )
 
 
@@ -260,8 +309,24 @@ def worker(spec: dict[str, Any]) -> None:
         core_nbytes=int(core_nbytes),
         rss_setup_kb=rss_setup,
     )
+    samples: list[int] = []
+    states: list[dict[str, Any]] = []
+    if spec.get("average"):
+        _, samples = sample_steps(spec["tf"], sim.dt, **CAVITY_AVERAGE)
     c0 = time.process_time()
     try:
+        # the cavity: stop at each averaged output and copy the fields (inside the timed span:
+        # a few copies of the particle columns, far under 1 % of the run)
+        for s in samples:
+            sim.max_steps = s
+            sim.run()
+            states.append(
+                {
+                    n: {k: pa[k].copy() for k in ("x", "y", "u", "v", "m", "rho")}
+                    for n, pa in scene.arrays().items()
+                }
+            )
+        sim.max_steps = None
         info = sim.run()
         out["status"] = "ok"
     except BlowUpError as exc:
@@ -280,6 +345,9 @@ def worker(spec: dict[str, Any]) -> None:
             for k, v in case.errors(scene, sim.t).items()
             if isinstance(v, (int, float)) or hasattr(v, "item")
         }
+        if states:
+            out["errors"] = cavity_average_errors(states, spec)
+            out["averaged_steps"] = samples
     print("EDACSPH_RUN_JSON " + json.dumps(_jsonable(out)), flush=True)
 
 
@@ -388,18 +456,28 @@ def pysph_command(
             cmd += ["--alpha", repr(peer["alpha"])]
     if max_steps is not None:
         cmd += ["--max-steps", str(max_steps)]
+    if spec.get("average") and max_steps is None:
+        pfreq, _ = sample_steps(tf, spec["dt"], **CAVITY_AVERAGE)
+        cmd += ["--pfreq", str(pfreq)]
     return cmd + list(peer.get("extra", []))
 
 
-def read_pysph_snapshot(outdir: str) -> tuple[dict[str, dict[str, Any]], dict[str, float]]:
-    """Arrays and solver data of the last snapshot PySPH wrote in ``outdir``."""
-    import h5py
-    import numpy as np
-
+def pysph_snapshots(outdir: str) -> list[str]:
+    """PySPH's snapshot files in ``outdir``, in step order."""
     files = glob.glob(os.path.join(outdir, "*.hdf5"))
     if not files:
         raise FileNotFoundError(f"no PySPH snapshot in {outdir}")
-    last = max(files, key=lambda f: int(Path(f).stem.rsplit("_", 1)[-1]))
+    return sorted(files, key=lambda f: int(Path(f).stem.rsplit("_", 1)[-1]))
+
+
+def read_pysph_snapshot(
+    outdir: str, path: str | None = None
+) -> tuple[dict[str, dict[str, Any]], dict[str, float]]:
+    """Arrays and solver data of the last snapshot PySPH wrote in ``outdir`` (or of ``path``)."""
+    import h5py
+    import numpy as np
+
+    last = path or pysph_snapshots(outdir)[-1]
     with h5py.File(last, "r") as f:
         arrays = {
             name: {k: np.array(v) for k, v in f["particles"][name]["arrays"].items()}
@@ -407,6 +485,18 @@ def read_pysph_snapshot(outdir: str) -> tuple[dict[str, dict[str, Any]], dict[st
         }
         solver = {k: float(v) for k, v in f["solver_data"].attrs.items()}
     return arrays, solver
+
+
+def pysph_state(arrays: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    """PySPH's arrays as edacsph's {fluid, wall} fields (its wall arrays joined)."""
+    import numpy as np
+
+    keys = ("x", "y", "u", "v", "m", "rho")
+    out = {"fluid": {k: arrays["fluid"][k] for k in keys}}
+    solids = [n for n in arrays if n != "fluid"]
+    if solids:
+        out["wall"] = {k: np.concatenate([arrays[n][k] for n in solids]) for k in keys}
+    return out
 
 
 def pysph_errors(spec: dict[str, Any], arrays: dict[str, Any], t: float) -> dict[str, float]:
@@ -509,6 +599,11 @@ def run_pysph(
             rec.update(status="blowup", message=f"non-finite {bad[0]} in PySPH's final state")
             return rec
         rec["errors"] = pysph_errors(spec, arrays, t)
+        if spec.get("average"):
+            files = pysph_snapshots(outdir)[-CAVITY_AVERAGE["last"] :]
+            states = [pysph_state(read_pysph_snapshot(outdir, f)[0]) for f in files]
+            rec["errors"] = cavity_average_errors(states, spec)
+            rec["averaged_steps"] = [int(Path(f).stem.rsplit("_", 1)[-1]) for f in files]
         rec["status"] = "ok"
         return rec
     except Exception as exc:  # a peer failure must not stop the suite
