@@ -156,6 +156,9 @@ def main() -> None:
         "replace their rows in the existing OUT.csv, .md and .png",
     )
     args = ap.parse_args()
+    for flag, path in (("--replot", args.replot), ("--update", args.update and f"{args.out}.csv")):
+        if path and not Path(path).is_file():
+            ap.error(f"{flag}: no table {path} (write one with a full run first)")
     if args.replot:
         with open(args.replot, newline="") as fh:
             rows = [_typed(r) for r in csv.DictReader(fh)]
