@@ -109,10 +109,11 @@ void export_system(py::module_& m, const char* name) {
             for (const auto& n : names) {
               if (!f.has(n)) throw std::invalid_argument("round_rates: fluid has no property '" + n + "'");
             }
-            for (const auto& n : names) {
-              double* v = f.data(n);
-              for_each_particle_simd(f.size(), [=](std::size_t i) { v[i] = round_to_float_bits(v[i], bits); });
-            }
+            std::vector<double*> cols;
+            for (const auto& n : names) cols.push_back(f.data(n));
+            const std::size_t n = f.size();
+#pragma omp parallel  // one region for every column
+            for (double* v : cols) simd_loop_nowait(n, [=](std::size_t i) { v[i] = round_to_float_bits(v[i], bits); });
           },
           py::arg("names"), py::arg("bits") = 24,
           "Round the named fluid properties, in place, to the nearest float32 value with `bits` "

@@ -24,19 +24,33 @@ struct ScalarVar {
   std::string value, rate, saved;
 };
 
+// An evolved scalar's columns (value, rate, saved), looked up before any parallel region (a
+// missing property throws there, not inside the region).
+struct ScalarCols {
+  double* v;
+  const double* r;
+  double* v0;
+};
 template <int D>
-void pec_scalars(ParticleArray<D>& f, double s, const std::vector<ScalarVar>& scalars, bool predict) {
-  for (const auto& sv : scalars) {
-    double* v = f.data(sv.value);
-    double* v0 = f.data(sv.saved);
-    const double* r = f.data(sv.rate);
+std::vector<ScalarCols> scalar_cols(ParticleArray<D>& f, const std::vector<ScalarVar>& scalars) {
+  std::vector<ScalarCols> c;
+  for (const auto& sv : scalars) c.push_back({f.data(sv.value), f.data(sv.rate), f.data(sv.saved)});
+  return c;
+}
+
+// The evolved scalars' half of a PEC step, inside a parallel region (no barrier at the end).
+inline void pec_scalars(std::size_t n, double s, const std::vector<ScalarCols>& scalars, bool predict) {
+  for (const auto& c : scalars) {
+    double* v = c.v;
+    double* v0 = c.v0;
+    const double* r = c.r;
     if (predict) {
-      for_each_particle_simd(f.size(), [=](std::size_t i) {
+      simd_loop_nowait(n, [=](std::size_t i) {
         v0[i] = v[i];
         v[i] = v[i] + s * r[i];
       });
     } else {
-      for_each_particle_simd(f.size(), [=](std::size_t i) { v[i] = v0[i] + s * r[i]; });
+      simd_loop_nowait(n, [=](std::size_t i) { v[i] = v0[i] + s * r[i]; });
     }
   }
 }
@@ -49,18 +63,22 @@ void pec_predict(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
   const auto x0 = mcols<D>(f, Names<D>::x0);
   const auto u0 = mcols<D>(f, Names<D>::u0);
   const double hdt = 0.5 * dt;
-  for (int d = 0; d < D; ++d) {
-    double *xd = x[d], *ud = u[d], *x0d = x0[d], *u0d = u0[d];
-    const double* ad = a[d];
-    for_each_particle_simd(f.size(), [=](std::size_t i) {
-      const double xi = xd[i], ui = ud[i];
-      x0d[i] = xi;
-      u0d[i] = ui;
-      xd[i] = xi + hdt * ui;
-      ud[i] = ui + hdt * ad[i];
-    });
+  const auto sc = scalar_cols(f, scalars);
+#pragma omp parallel
+  {
+    for (int d = 0; d < D; ++d) {
+      double *xd = x[d], *ud = u[d], *x0d = x0[d], *u0d = u0[d];
+      const double* ad = a[d];
+      simd_loop_nowait(f.size(), [=](std::size_t i) {
+        const double xi = xd[i], ui = ud[i];
+        x0d[i] = xi;
+        u0d[i] = ui;
+        xd[i] = xi + hdt * ui;
+        ud[i] = ui + hdt * ad[i];
+      });
+    }
+    pec_scalars(f.size(), hdt, sc, true);
   }
-  pec_scalars(f, hdt, scalars, true);
 }
 
 template <int D>
@@ -70,15 +88,19 @@ void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
   const auto a = cols<D>(f, Names<D>::acc);
   const auto x0 = cols<D>(f, Names<D>::x0);
   const auto u0 = cols<D>(f, Names<D>::u0);
-  for (int d = 0; d < D; ++d) {
-    double *xd = x[d], *ud = u[d];
-    const double *x0d = x0[d], *u0d = u0[d], *ad = a[d];
-    for_each_particle_simd(f.size(), [=](std::size_t i) {
-      xd[i] = x0d[i] + dt * ud[i];  // u is the midpoint velocity here
-      ud[i] = u0d[i] + dt * ad[i];
-    });
+  const auto sc = scalar_cols(f, scalars);
+#pragma omp parallel
+  {
+    for (int d = 0; d < D; ++d) {
+      double *xd = x[d], *ud = u[d];
+      const double *x0d = x0[d], *u0d = u0[d], *ad = a[d];
+      simd_loop_nowait(f.size(), [=](std::size_t i) {
+        xd[i] = x0d[i] + dt * ud[i];  // u is the midpoint velocity here
+        ud[i] = u0d[i] + dt * ad[i];
+      });
+    }
+    pec_scalars(f.size(), dt, sc, false);
   }
-  pec_scalars(f, dt, scalars, false);
 }
 
 // A carried rate as stored: the nearest float32 with `bits` significant bits (2..24; ties away
@@ -106,16 +128,26 @@ inline double round_to_float_bits(double v, int bits) {
 template <int D>
 std::pair<std::string, std::int64_t> first_non_finite(const ParticleArray<D>& pa, const std::vector<std::string>& props) {
   const auto n = static_cast<std::int64_t>(pa.size());
-  for (const auto& name : props) {
-    const double* v = pa.data(name);
-    // A vectorised screen first (v * 0 is NaN exactly for NaN and +-inf); the index search only
-    // for a property that failed it.
+  std::vector<const double*> cols;
+  for (const auto& name : props) cols.push_back(pa.data(name));
+  // A vectorised screen of every property in one parallel region first (v * 0 is NaN exactly for
+  // NaN and +-inf); the index search only for a property that failed it.
+  std::vector<int> bad(cols.size(), 0);
+#pragma omp parallel
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    const double* v = cols[k];
     double screen = 0.0;
-#pragma omp parallel for simd schedule(static) reduction(+ : screen)
+#pragma omp for simd schedule(static) nowait
     for (std::int64_t i = 0; i < n; ++i) screen += v[i] * 0.0;
-    if (!std::isnan(screen)) continue;
+    if (std::isnan(screen)) {
+#pragma omp atomic write
+      bad[k] = 1;
+    }
+  }
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    if (!bad[k]) continue;
     for (std::int64_t i = 0; i < n; ++i)
-      if (!std::isfinite(v[i])) return {name, i};
+      if (!std::isfinite(cols[k][i])) return {props[k], i};
   }
   return {"", -1};
 }
@@ -137,31 +169,35 @@ void pec_tv_step(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
   const auto x0 = mcols<D>(f, Names<D>::x0);
   const auto u0 = mcols<D>(f, Names<D>::u0);
   const double s = predict ? 0.5 * dt : dt;
-  for (int d = 0; d < D; ++d) {
-    double *xd = x[d], *ud = u[d], *uhd = uh[d], *x0d = x0[d], *u0d = u0[d];
-    const double *ad = a[d], *ahd = ah[d];
-    if (predict) {
-      for_each_particle_simd(f.size(), [=](std::size_t i) {
-        const double xs = xd[i], us = ud[i];
-        x0d[i] = xs;
-        u0d[i] = us;
-        const double un = us + s * ad[i];
-        const double uhn = un + s * ahd[i];
-        ud[i] = un;
-        uhd[i] = uhn;
-        xd[i] = xs + s * uhn;
-      });
-    } else {
-      for_each_particle_simd(f.size(), [=](std::size_t i) {
-        const double un = u0d[i] + s * ad[i];
-        const double uhn = un + s * ahd[i];
-        ud[i] = un;
-        uhd[i] = uhn;
-        xd[i] = x0d[i] + s * uhn;
-      });
+  const auto sc = scalar_cols(f, scalars);
+#pragma omp parallel
+  {
+    for (int d = 0; d < D; ++d) {
+      double *xd = x[d], *ud = u[d], *uhd = uh[d], *x0d = x0[d], *u0d = u0[d];
+      const double *ad = a[d], *ahd = ah[d];
+      if (predict) {
+        simd_loop_nowait(f.size(), [=](std::size_t i) {
+          const double xs = xd[i], us = ud[i];
+          x0d[i] = xs;
+          u0d[i] = us;
+          const double un = us + s * ad[i];
+          const double uhn = un + s * ahd[i];
+          ud[i] = un;
+          uhd[i] = uhn;
+          xd[i] = xs + s * uhn;
+        });
+      } else {
+        simd_loop_nowait(f.size(), [=](std::size_t i) {
+          const double un = u0d[i] + s * ad[i];
+          const double uhn = un + s * ahd[i];
+          ud[i] = un;
+          uhd[i] = uhn;
+          xd[i] = x0d[i] + s * uhn;
+        });
+      }
     }
+    pec_scalars(f.size(), s, sc, predict);
   }
-  pec_scalars(f, s, scalars, predict);
 }
 
 // Kick-drift-kick with transport velocity (Adami, Hu & Adams 2013, eqs. 14-17), two halves around
@@ -176,11 +212,12 @@ void kdk_tv_step(ParticleArray<D>& f, double dt, bool first) {
   const auto ah = cols<D>(f, std::array<const char*, 3>{"auhat", "avhat", "awhat"});
   const auto uh = mcols<D>(f, std::array<const char*, 3>{"uhat", "vhat", "what"});
   const double hdt = 0.5 * dt;
+#pragma omp parallel
   for (int d = 0; d < D; ++d) {
     double *xd = x[d], *ud = u[d], *uhd = uh[d];
     const double *ad = a[d], *ahd = ah[d];
     if (first) {
-      for_each_particle_simd(f.size(), [=](std::size_t i) {
+      simd_loop_nowait(f.size(), [=](std::size_t i) {
         const double un = ud[i] + hdt * ad[i];
         const double uhn = un + hdt * ahd[i];
         ud[i] = un;
@@ -188,7 +225,7 @@ void kdk_tv_step(ParticleArray<D>& f, double dt, bool first) {
         xd[i] = xd[i] + dt * uhn;
       });
     } else {
-      for_each_particle_simd(f.size(), [=](std::size_t i) { ud[i] = ud[i] + hdt * ad[i]; });
+      simd_loop_nowait(f.size(), [=](std::size_t i) { ud[i] = ud[i] + hdt * ad[i]; });
     }
   }
 }

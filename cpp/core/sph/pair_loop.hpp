@@ -39,6 +39,15 @@ void for_each_particle_simd(std::size_t n, Body&& body) {
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) body(static_cast<std::size_t>(i));
 }
 
+// The loop of for_each_particle_simd shared out among the threads of an enclosing parallel region,
+// without a barrier after it: for several elementwise loops over disjoint columns in one region
+// (each region costs a fork and a join; a step has dozens of such loops).
+template <class Body>
+void simd_loop_nowait(std::size_t n, Body&& body) {
+#pragma omp for simd schedule(static) nowait
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) body(static_cast<std::size_t>(i));
+}
+
 template <int D>
 inline Vec<D> load(const std::array<const double*, D>& cols, std::size_t i) {
   Vec<D> v;

@@ -70,12 +70,13 @@ class System {
   // Wrap fluid positions into the box on periodic axes.
   void wrap_fluid() {
     auto x = fluid_->positions();
-    const auto n = fluid_->size();
+    const auto n = static_cast<std::int64_t>(fluid_->size());
+#pragma omp parallel  // one region for every axis
     for (int a = 0; a < D; ++a) {
       if (!box_.periodic[a]) continue;
       double* xa = x[a];
-#pragma omp parallel for schedule(static)
-      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) xa[i] = box_.wrap(xa[i], a);
+#pragma omp for schedule(static) nowait
+      for (std::int64_t i = 0; i < n; ++i) xa[i] = box_.wrap(xa[i], a);
     }
   }
 
