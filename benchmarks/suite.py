@@ -600,10 +600,15 @@ def run_pysph(
             return rec
         rec["errors"] = pysph_errors(spec, arrays, t)
         if spec.get("average"):
-            files = pysph_snapshots(outdir)[-CAVITY_AVERAGE["last"] :]
-            states = [pysph_state(read_pysph_snapshot(outdir, f)[0]) for f in files]
+            # exactly the steps edacsph averages (PySPH also wrote step 0 and earlier outputs)
+            _, want = sample_steps(tf, spec["dt"], **CAVITY_AVERAGE)
+            by_step = {int(Path(f).stem.rsplit("_", 1)[-1]): f for f in pysph_snapshots(outdir)}
+            missing = [k for k in want if k not in by_step]
+            if missing:
+                raise FileNotFoundError(f"PySPH wrote no output at steps {missing}")
+            states = [pysph_state(read_pysph_snapshot(outdir, by_step[k])[0]) for k in want]
             rec["errors"] = cavity_average_errors(states, spec)
-            rec["averaged_steps"] = [int(Path(f).stem.rsplit("_", 1)[-1]) for f in files]
+            rec["averaged_steps"] = want
         rec["status"] = "ok"
         return rec
     except Exception as exc:  # a peer failure must not stop the suite

@@ -1,5 +1,7 @@
 // System2D / System3D: the particle system with its neighbour lists and the scheme stages.
 // Each stage is one call that runs every particle loop in C++ with the GIL released.
+#include <algorithm>
+
 #include "common.hpp"
 #include "core/schemes/edac.hpp"
 #include "core/schemes/transport_velocity.hpp"
@@ -111,6 +113,9 @@ void export_system(py::module_& m, const char* name) {
             }
             std::vector<double*> cols;
             for (const auto& n : names) cols.push_back(f.data(n));
+            // the loops share one region without barriers: each column once
+            std::sort(cols.begin(), cols.end());
+            cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
             const std::size_t n = f.size();
 #pragma omp parallel  // one region for every column
             for (double* v : cols) simd_loop_nowait(n, [=](std::size_t i) { v[i] = round_to_float_bits(v[i], bits); });

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import operator
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -147,13 +148,13 @@ class Simulation:
         # exact restarts from snapshots of up to 22 bytes a particle less; False keeps them in
         # float64.
         self.single_precision_rates = bool(single_precision_rates)
-        if (
-            isinstance(rate_bits, bool)
-            or not isinstance(rate_bits, int)
-            or not 2 <= rate_bits <= 24
-        ):
+        try:
+            bits = None if isinstance(rate_bits, bool) else operator.index(rate_bits)
+        except TypeError:
+            bits = None
+        if bits is None or not 2 <= bits <= 24:
             raise ValueError(f"rate_bits must be an integer in [2, 24], got {rate_bits!r}")
-        self.rate_bits = rate_bits
+        self.rate_bits = int(bits)
         self.params["single_precision_rates"] = self.single_precision_rates
         self.params["rate_bits"] = self.rate_bits
         self._allocate()

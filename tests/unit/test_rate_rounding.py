@@ -11,13 +11,15 @@ from edacsph import cases
 
 
 def _nearest_with_bits(v: np.ndarray, bits: int) -> np.ndarray:
-    """Reference: the nearest float32 with `bits` significant bits (ties away from zero), by
-    frexp arithmetic in float64 (exact for these magnitudes)."""
-    f = v.astype(np.float32).astype(np.float64)
-    mant, exp = np.frexp(f)  # f = mant 2^exp, 0.5 <= |mant| < 1
+    """Reference: the nearest value with `bits` significant bits (ties away from zero), by frexp
+    arithmetic in float64 on the value itself, then as a float32 (exact); 24 bits is NumPy's own
+    float32 conversion (ties to even), as the core keeps it."""
+    if bits >= 24:
+        return v.astype(np.float32).astype(np.float64)
+    mant, exp = np.frexp(v)  # v = mant 2^exp, 0.5 <= |mant| < 1
     scaled = mant * 2.0**bits
     r = np.sign(scaled) * np.floor(np.abs(scaled) + 0.5)
-    return np.ldexp(r / 2.0**bits, exp)
+    return np.ldexp(r / 2.0**bits, exp).astype(np.float32).astype(np.float64)
 
 
 def _system_with_rates(values: np.ndarray):
@@ -33,6 +35,8 @@ def test_round_rates_is_nearest_value_with_that_many_bits(bits):
     n = 400
     values = rng.standard_normal(n) * 10.0 ** rng.uniform(-6, 6, n)
     values[:4] = [0.0, -0.0, 1.0 - 2.0**-20, -(2.0 - 2.0**-18)]  # mantissa overflow into exponent
+    # just under a 16-bit rounding midpoint: rounding to float32 first would land on it
+    values[4] = 1.0 + 2.0**-16 - 2.0**-40
     sim, scene = _system_with_rates(values)
     sim.system.round_rates(["au"], bits)
     got = scene.fluid["au"]
@@ -41,6 +45,8 @@ def test_round_rates_is_nearest_value_with_that_many_bits(bits):
     if bits < 24:
         assert not np.any(got.astype(np.float32).view(np.uint32) & ((1 << (24 - bits)) - 1))
     assert np.all(np.abs(got - values) <= np.abs(values) * 2.0**-bits * (1 + 1e-7))
+    if bits == 16:
+        assert got[4] == 1.0  # the nearest 16-bit value, not 1 + 2^-15
 
 
 def test_round_rates_keeps_non_finite_values_and_checks_its_input():
@@ -59,6 +65,9 @@ def test_rate_bits_option(tmp_path):
     scene = cases.get("taylor_green").make(nx=8)
     with pytest.raises(ValueError, match="rate_bits must be an integer"):
         edacsph.Simulation(scene, "edac-tv", tf=0.0, rate_bits=30)
+    with pytest.raises(ValueError, match="rate_bits must be an integer"):
+        edacsph.Simulation(scene, "edac-tv", tf=0.0, rate_bits=True)
+    assert edacsph.Simulation(scene, "edac-tv", tf=0.0, rate_bits=np.int64(12)).rate_bits == 12
     sim = edacsph.Simulation(
         cases.get("taylor_green").make(nx=8), "edac-tv", tf=1e3, max_steps=3, rate_bits=24
     )
@@ -68,3 +77,14 @@ def test_rate_bits_option(tmp_path):
     np.testing.assert_array_equal(au, au.astype(np.float32))
     # plain float32 rounding leaves the low byte in use
     assert np.any(au.astype(np.float32).view(np.uint32) & 0xFF)
+
+
+def test_integrator_refuses_scalars_that_share_columns():
+    """The step's loops share one parallel region: a scalar whose value, rate or saved copy is
+    another evolved column is refused before any loop runs."""
+    sim = edacsph.Simulation(cases.get("taylor_green").make(nx=12), "edac-tv", tf=0.0)
+    before = sim.scene.fluid["p"].copy()
+    for bad in ([("p", "ap", "p")], [("p", "ap", "p0"), ("p", "ap", "x0")], [("p", "u", "p0")]):
+        with pytest.raises(ValueError, match="shares a column"):
+            sim.system.pec_predict(1e-4, bad)
+    np.testing.assert_array_equal(sim.scene.fluid["p"], before)

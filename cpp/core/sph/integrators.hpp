@@ -9,6 +9,7 @@
 // rho for WCSPH) with their rate property names.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "../parallel.hpp"
 #include "system.hpp"
 
 namespace edacsph {
@@ -31,10 +33,28 @@ struct ScalarCols {
   const double* r;
   double* v0;
 };
+// The loops of a step share one parallel region without barriers between them, so no column may
+// be written by two of them or written by one and read by another: checked here.
 template <int D>
 std::vector<ScalarCols> scalar_cols(ParticleArray<D>& f, const std::vector<ScalarVar>& scalars) {
   std::vector<ScalarCols> c;
-  for (const auto& sv : scalars) c.push_back({f.data(sv.value), f.data(sv.rate), f.data(sv.saved)});
+  std::vector<const double*> written;
+  for (int a = 0; a < D; ++a) {
+    written.push_back(f.positions()[a]);
+    written.push_back(f.velocities()[a]);
+  }
+  for (const auto& sv : scalars) {
+    c.push_back({f.data(sv.value), f.data(sv.rate), f.data(sv.saved)});
+    written.push_back(c.back().v);
+    written.push_back(c.back().v0);
+  }
+  auto count = [&](const double* p) { return std::count(written.begin(), written.end(), p); };
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (count(c[k].v) != 1 || count(c[k].v0) != 1 || count(c[k].r) != 0)
+      throw InputError("integrator: the evolved scalar '" + scalars[k].value +
+                       "' shares a column with another evolved quantity (value, rate and saved copy "
+                       "must be distinct properties)");
+  }
   return c;
 }
 
@@ -103,25 +123,30 @@ void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
   }
 }
 
-// A carried rate as stored: the nearest float32 with `bits` significant bits (2..24; ties away
-// from zero), returned as a double. Only the next step's predictor (or first kick) reads a carried
-// rate, in an O(dt) term that is itself half a step old, so 16 bits (2^-16 relative) sit far below
-// its own error; a snapshot then holds it exactly with its low byte zero. Non-finite values pass
-// through unchanged (a blow-up must stay visible).
+// A carried rate as stored: the nearest value with `bits` significant bits (2..24; ties away from
+// zero), as a float32 (it then holds it exactly) returned as a double; 24 is the plain float32
+// conversion (ties to even), as before this option existed, so that older runs restart exactly.
+// Only the next step's predictor (or first kick) reads a carried rate, in an O(dt) term that is
+// itself half a step old, so 16 bits (2^-16 relative) sit far below its own error; a snapshot then
+// holds it with its low byte zero. Branch-free (it vectorises); non-finite values pass through
+// unchanged (a blow-up must stay visible). Rounded from the double directly: rounding to float32
+// first and then to fewer bits could miss the nearest value by one unit.
 inline double round_to_float_bits(double v, int bits) {
-  const float f = static_cast<float>(v);
-  std::uint32_t b;
-  std::memcpy(&b, &f, sizeof b);
-  const int drop = 24 - bits;  // 0 (plain float32) .. 22
-  const std::uint32_t half = drop > 0 ? std::uint32_t{1} << (drop - 1) : 0u;
-  const std::uint32_t mask = ~((std::uint32_t{1} << drop) - 1u);
+  if (bits >= 24) return static_cast<double>(static_cast<float>(v));
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  const int drop = 53 - bits;  // 30 .. 51
+  const std::uint64_t half = std::uint64_t{1} << (drop - 1);
+  const std::uint64_t mask = ~((std::uint64_t{1} << drop) - 1u);
   // adding half the dropped unit carries into the exponent when the mantissa overflows: still
-  // the nearest value; a result past FLT_MAX becomes inf, as float32 rounding would
-  const bool finite = (b & 0x7F800000u) != 0x7F800000u;
-  const std::uint32_t r = finite ? (b + half) & mask : b;
-  float out;
+  // the nearest value
+  const bool finite = (b & 0x7FF0000000000000ull) != 0x7FF0000000000000ull;
+  const std::uint64_t r = finite ? (b + half) & mask : b;
+  double out;
   std::memcpy(&out, &r, sizeof out);
-  return static_cast<double>(out);
+  // exact in float32 (<= 24 significant bits) within its normal range; beyond FLT_MAX it becomes
+  // inf, below FLT_MIN it loses bits as any float32 would
+  return static_cast<double>(static_cast<float>(out));
 }
 
 // First non-finite value among the named properties: (property, index), or ("", -1) if all finite.
@@ -131,17 +156,22 @@ std::pair<std::string, std::int64_t> first_non_finite(const ParticleArray<D>& pa
   std::vector<const double*> cols;
   for (const auto& name : props) cols.push_back(pa.data(name));
   // A vectorised screen of every property in one parallel region first (v * 0 is NaN exactly for
-  // NaN and +-inf); the index search only for a property that failed it.
+  // NaN and +-inf), each thread over its own contiguous chunk; the index search only for a
+  // property that failed it.
   std::vector<int> bad(cols.size(), 0);
 #pragma omp parallel
-  for (std::size_t k = 0; k < cols.size(); ++k) {
-    const double* v = cols[k];
-    double screen = 0.0;
-#pragma omp for simd schedule(static) nowait
-    for (std::int64_t i = 0; i < n; ++i) screen += v[i] * 0.0;
-    if (std::isnan(screen)) {
+  {
+    const std::int64_t t = thread_num(), nt = num_threads();
+    const std::int64_t b = n * t / nt, e = n * (t + 1) / nt;
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      const double* v = cols[k];
+      double screen = 0.0;
+#pragma omp simd reduction(+ : screen)
+      for (std::int64_t i = b; i < e; ++i) screen += v[i] * 0.0;
+      if (std::isnan(screen)) {
 #pragma omp atomic write
-      bad[k] = 1;
+        bad[k] = 1;
+      }
     }
   }
   for (std::size_t k = 0; k < cols.size(); ++k) {
