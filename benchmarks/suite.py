@@ -124,21 +124,17 @@ def cavity_average_errors(states: list[dict[str, Any]], spec: dict[str, Any]) ->
     """Ghia errors of the mean centreline profiles over several states ({array: {prop: values}}),
     read with h = dx and the quintic kernel as the case's errors() does; ``spread`` is the largest
     change of u or v across them (relative to U), ``n_avg`` how many were averaged."""
-    import numpy as np
-
     from edacsph import cases
-    from edacsph.analysis.cavity import centreline_profiles, ghia_errors
+    from edacsph.analysis.cavity import centreline_profiles, ghia_errors, mean_profiles
 
     ref = cases.get("cavity").make(**spec["make"])
     P = ref.params
     profs = [
         centreline_profiles(st, h=ref.dx, kernel="quintic", L=P["L"], U=P["U"]) for st in states
     ]
-    u = np.array([q["u"] for q in profs])
-    v = np.array([q["v"] for q in profs])
-    mean = dict(profs[-1], u=u.mean(axis=0), v=v.mean(axis=0))
+    mean = mean_profiles(profs)
     out = {k: float(val) for k, val in ghia_errors(mean, P["Re"]).items()}
-    out["spread"] = float(max(np.ptp(u, axis=0).max(), np.ptp(v, axis=0).max()) / P["U"])
+    out["spread"] = mean["spread"]
     out["n_avg"] = float(len(states))
     last = ghia_errors(profs[-1], P["Re"])
     out["rms_last"], out["max_last"] = float(last["rms"]), float(last["max"])

@@ -24,6 +24,7 @@ from edacsph.analysis import (
     ghia_errors,
     interpolate,
     interpolate_arrays,
+    mean_profiles,
     plot_centrelines,
 )
 from edacsph.analysis.cavity import sample_coordinates
@@ -186,6 +187,19 @@ def test_plot_writes_png(tmp_path):
     assert out.endswith("c.png") and data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
     plot_centrelines(_ghia_profile(), tmp_path / "d.png", re=150)  # no table: curves only
     assert (tmp_path / "d.png").exists()
+
+
+def test_mean_profiles_averages_and_measures_the_spread():
+    y = np.linspace(0.0, 1.0, 5)
+    a = dict(y=y, x=y, u=np.zeros(5), v=np.full(5, 0.2), L=1.0, U=2.0)
+    b = dict(a, u=np.full(5, 0.4), v=np.full(5, 0.2))
+    m = mean_profiles([a, b])
+    np.testing.assert_array_equal(m["u"], np.full(5, 0.2))
+    np.testing.assert_array_equal(m["v"], np.full(5, 0.2))
+    assert m["spread"] == pytest.approx(0.2)  # 0.4 change in u over U = 2
+    assert m["U"] == 2.0 and m["y"] is b["y"]
+    with pytest.raises(ValueError, match="no profiles"):
+        mean_profiles([])
 
 
 # -- runs ----------------------------------------------------------------------------------------

@@ -182,9 +182,31 @@ std::pair<std::string, std::int64_t> first_non_finite(const ParticleArray<D>& pa
   return {"", -1};
 }
 
-}  // namespace edacsph
-
-namespace edacsph {
+// One transport-velocity kick and drift along one axis, inside a parallel region (no barrier):
+//   u = ub + sk a,  u^ = u + sk a^,  x = xb + sd u^
+// ub, xb are u, x themselves (KDK) or the step's saved start (PEC); with SAVE, u and x are first
+// copied there (the PEC predictor). One loop for both steppers.
+template <bool SAVE>
+inline void tv_kick_drift(std::size_t n, double* u, double* uh, double* x, double* ub, double* xb, const double* a,
+                          const double* ah, double sk, double sd) {
+  simd_loop_nowait(n, [=](std::size_t i) {
+    double us, xs;
+    if constexpr (SAVE) {
+      us = u[i];
+      xs = x[i];
+      ub[i] = us;
+      xb[i] = xs;
+    } else {
+      us = ub[i];
+      xs = xb[i];
+    }
+    const double un = us + sk * a[i];
+    const double uhn = un + sk * ah[i];
+    u[i] = un;
+    uh[i] = uhn;
+    x[i] = xs + sd * uhn;
+  });
+}
 
 // PEC midpoint with a transport velocity u^ (the EDAC-TV stepper of the reference implementation):
 //   predict:  u = u0 + dt/2 a,  u^ = u + dt/2 a^,  x = x0 + dt/2 u^,  scalars as pec_predict
@@ -203,28 +225,10 @@ void pec_tv_step(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
 #pragma omp parallel
   {
     for (int d = 0; d < D; ++d) {
-      double *xd = x[d], *ud = u[d], *uhd = uh[d], *x0d = x0[d], *u0d = u0[d];
-      const double *ad = a[d], *ahd = ah[d];
-      if (predict) {
-        simd_loop_nowait(f.size(), [=](std::size_t i) {
-          const double xs = xd[i], us = ud[i];
-          x0d[i] = xs;
-          u0d[i] = us;
-          const double un = us + s * ad[i];
-          const double uhn = un + s * ahd[i];
-          ud[i] = un;
-          uhd[i] = uhn;
-          xd[i] = xs + s * uhn;
-        });
-      } else {
-        simd_loop_nowait(f.size(), [=](std::size_t i) {
-          const double un = u0d[i] + s * ad[i];
-          const double uhn = un + s * ahd[i];
-          ud[i] = un;
-          uhd[i] = uhn;
-          xd[i] = x0d[i] + s * uhn;
-        });
-      }
+      if (predict)
+        tv_kick_drift<true>(f.size(), u[d], uh[d], x[d], u0[d], x0[d], a[d], ah[d], s, s);
+      else
+        tv_kick_drift<false>(f.size(), u[d], uh[d], x[d], u0[d], x0[d], a[d], ah[d], s, s);
     }
     pec_scalars(f.size(), s, sc, predict);
   }
@@ -244,17 +248,11 @@ void kdk_tv_step(ParticleArray<D>& f, double dt, bool first) {
   const double hdt = 0.5 * dt;
 #pragma omp parallel
   for (int d = 0; d < D; ++d) {
-    double *xd = x[d], *ud = u[d], *uhd = uh[d];
-    const double *ad = a[d], *ahd = ah[d];
     if (first) {
-      simd_loop_nowait(f.size(), [=](std::size_t i) {
-        const double un = ud[i] + hdt * ad[i];
-        const double uhn = un + hdt * ahd[i];
-        ud[i] = un;
-        uhd[i] = uhn;
-        xd[i] = xd[i] + dt * uhn;
-      });
+      tv_kick_drift<false>(f.size(), u[d], uh[d], x[d], u[d], x[d], a[d], ah[d], hdt, dt);
     } else {
+      double* ud = u[d];
+      const double* ad = a[d];
       simd_loop_nowait(f.size(), [=](std::size_t i) { ud[i] = ud[i] + hdt * ad[i]; });
     }
   }

@@ -9,6 +9,7 @@ from .cavity import (
     average_profiles,
     centreline_profiles,
     ghia_errors,
+    mean_profiles,
     plot_centrelines,
 )
 from .interpolate import interpolate, interpolate_arrays
@@ -19,5 +20,6 @@ __all__ = [
     "ghia_errors",
     "interpolate",
     "interpolate_arrays",
+    "mean_profiles",
     "plot_centrelines",
 ]

@@ -13,7 +13,7 @@ plus ``L`` and ``U``; averaged profiles also carry ``t`` (the snapshot times use
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -26,6 +26,7 @@ __all__ = [
     "average_profiles",
     "centreline_profiles",
     "ghia_errors",
+    "mean_profiles",
     "plot_centrelines",
     "sample_coordinates",
 ]
@@ -96,16 +97,24 @@ def average_profiles(
     if not files:
         raise ValueError(f"{run_dir}: no snapshots found")
     profs = [_snapshot_profile(f, s, names) for f in files[-last:]]
-    times = [t for t, _ in profs]
-    u = np.array([p["u"] for _, p in profs])
-    v = np.array([p["v"] for _, p in profs])
-    out = dict(profs[-1][1])
-    U = out["U"]
+    out = mean_profiles([p for _, p in profs])
+    out["t"] = np.array([t for t, _ in profs])
+    return out
+
+
+def mean_profiles(profiles: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """The mean of several centreline profiles (of :func:`centreline_profiles`, at the same
+    sample points): the last one's dict with ``u``, ``v`` averaged and ``spread``, the largest
+    change of u or v across them relative to U."""
+    if not profiles:
+        raise ValueError("mean_profiles: no profiles given")
+    u = np.array([p["u"] for p in profiles])
+    v = np.array([p["v"] for p in profiles])
+    out = dict(profiles[-1])
     out.update(
         u=u.mean(axis=0),
         v=v.mean(axis=0),
-        t=np.array(times),
-        spread=float(max(np.ptp(u, axis=0).max(), np.ptp(v, axis=0).max()) / U),
+        spread=float(max(np.ptp(u, axis=0).max(), np.ptp(v, axis=0).max()) / out["U"]),
     )
     return out
 
