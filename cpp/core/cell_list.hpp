@@ -28,22 +28,16 @@ class CellList {
   // Coordinate a of particle i is pos[a][i * stride] (stride 1 for property columns, D for an (N, D) array).
   void build(const Box<D>& box, double radius, const std::array<const double*, D>& pos, std::size_t n,
              std::size_t stride = 1) {
-    if (!(radius > 0.0) || !std::isfinite(radius)) throw InputError("radius must be a positive finite number");
-    if (n > static_cast<std::size_t>(std::numeric_limits<PIndex>::max()))
-      throw InputError("too many particles for 32-bit neighbour indices");
-    box_ = box;
-    radius_ = radius;
-    n_ = n;
-    for (int a = 0; a < D; ++a) {
-      if (box.periodic[a] && radius > 0.5 * box.length(a))
-        throw InputError(std::string("radius ") + std::to_string(radius) +
-                         " is more than half the periodic box length " + std::to_string(box.length(a)) +
-                         " along axis " + axis_name(a));
-      xs_[a].resize(n);
-    }
-    wrap_and_bound(pos, stride);
-    size_grid();
-    bin();
+    build_impl(box, radius, pos, n, stride, nullptr);
+  }
+
+  // As build, for property columns, and also wrapping the columns themselves in place on periodic
+  // axes (the same values build bins): a particle array's positions are wrapped in the pass that
+  // reads them for binning, not in a pass of their own.
+  void build_wrapping(const Box<D>& box, double radius, const std::array<double*, D>& pos, std::size_t n) {
+    std::array<const double*, D> cpos{};
+    for (int a = 0; a < D; ++a) cpos[a] = pos[a];
+    build_impl(box, radius, cpos, n, 1, &pos);
   }
 
   std::size_t size() const { return n_; }
@@ -116,36 +110,75 @@ class CellList {
   }
 
  private:
-  void wrap_and_bound(const std::array<const double*, D>& pos, std::size_t stride) {
-    const auto n = static_cast<std::int64_t>(n_);
+  void build_impl(const Box<D>& box, double radius, const std::array<const double*, D>& pos, std::size_t n,
+                  std::size_t stride, const std::array<double*, D>* back) {
+    if (!(radius > 0.0) || !std::isfinite(radius)) throw InputError("radius must be a positive finite number");
+    if (n > static_cast<std::size_t>(std::numeric_limits<PIndex>::max()))
+      throw InputError("too many particles for 32-bit neighbour indices");
+    box_ = box;
+    radius_ = radius;
+    n_ = n;
     for (int a = 0; a < D; ++a) {
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      std::int64_t bad = n;  // the first point that is not finite or lies outside on a closed axis
+      if (box.periodic[a] && radius > 0.5 * box.length(a))
+        throw InputError(std::string("radius ") + std::to_string(radius) +
+                         " is more than half the periodic box length " + std::to_string(box.length(a)) +
+                         " along axis " + axis_name(a));
+      xs_[a].resize(n);
+    }
+    wrap_and_bound(pos, stride, back);
+    size_grid();
+    bin();
+  }
+
+  // Wrapped coordinates into xs_ (and into *back, if given) and their extent, every axis in one
+  // parallel region; then the first bad point, if any, is reported.
+  void wrap_and_bound(const std::array<const double*, D>& pos, std::size_t stride, const std::array<double*, D>* back) {
+    const auto n = static_cast<std::int64_t>(n_);
+    std::array<double, D> lo, hi;
+    std::array<std::int64_t, D> bad;  // per axis: the first point that is not finite or lies outside a closed axis
+    lo.fill(std::numeric_limits<double>::infinity());
+    hi.fill(-std::numeric_limits<double>::infinity());
+    bad.fill(n);
+#pragma omp parallel
+    for (int a = 0; a < D; ++a) {
       const bool per = box_.periodic[a];
       const double blo = box_.lo[a], bhi = box_.hi[a];
+      const double* src = pos[a];
       double* xa = xs_[a].data();
-      // min/max are exact, so the bounds do not depend on the thread count
-#pragma omp parallel for schedule(static) reduction(min : lo, bad) reduction(max : hi)
+      double* wb = back && per ? (*back)[a] : nullptr;
+      double l = lo[a], h = hi[a];
+      std::int64_t b = n;
+#pragma omp for schedule(static) nowait
       for (std::int64_t i = 0; i < n; ++i) {
-        const double x = pos[a][static_cast<std::size_t>(i) * stride];
+        const double x = src[static_cast<std::size_t>(i) * stride];
         if (!std::isfinite(x) || (!per && (x < blo || x > bhi))) {
-          bad = std::min(bad, i);
+          b = std::min(b, i);
           continue;
         }
         const double w = per ? box_.wrap(x, a) : x;
         xa[i] = w;
-        lo = std::min(lo, w);
-        hi = std::max(hi, w);
+        if (wb) wb[i] = w;
+        l = std::min(l, w);
+        h = std::max(h, w);
       }
-      if (bad < n) {
-        const auto i = static_cast<std::size_t>(bad);
+      // min and max are exact, so the combined bounds do not depend on the thread count
+#pragma omp critical(edacsph_cell_bounds)
+      {
+        lo[a] = std::min(lo[a], l);
+        hi[a] = std::max(hi[a], h);
+        bad[a] = std::min(bad[a], b);
+      }
+    }
+    for (int a = 0; a < D; ++a) {
+      if (bad[a] < n) {
+        const auto i = static_cast<std::size_t>(bad[a]);
         const double x = pos[a][i * stride];
         if (!std::isfinite(x))
           throw InputError(std::string("coordinate ") + axis_name(a) + " of point " + std::to_string(i) +
                            " is not finite");
         throw InputError(std::string("point ") + std::to_string(i) + " lies outside the box along axis " +
-                         axis_name(a) + ": " + std::to_string(x) + " not in [" + std::to_string(blo) + ", " +
-                         std::to_string(bhi) + "]");
+                         axis_name(a) + ": " + std::to_string(x) + " not in [" + std::to_string(box_.lo[a]) + ", " +
+                         std::to_string(box_.hi[a]) + "]");
       }
       // The grid covers the whole box on periodic axes, and only the points' extent on the others
       // (clustered points in a large box then still get small cells).
@@ -153,8 +186,8 @@ class CellList {
         glo_[a] = box_.lo[a];
         glen_[a] = box_.length(a);
       } else {
-        glo_[a] = lo;
-        glen_[a] = hi - lo;
+        glo_[a] = lo[a];
+        glen_[a] = hi[a] - lo[a];
       }
     }
   }

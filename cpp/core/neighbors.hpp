@@ -329,10 +329,11 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
   out.offsets[0] = 0;
   const auto nb = static_cast<std::int64_t>(nblocks);
   // Blocks go to threads by affinity (AffineBlocks: each thread its own contiguous range first),
-  // and the copy below is static over the same ranges, so a thread mostly copies the rows it built,
+  // and so does the copy below, over the same ranges, so a thread mostly copies the rows it built,
   // into about the part of the list its share of every later pair loop reads (the fluid is kept in
   // cell order): they stay in its cache. (A dynamic schedule made each block's buffer change cores
-  // from step to step.)
+  // from step to step; a static copy waited for the thread that also runs Python, whose cache
+  // holds less of the list: measured at 10^4 particles, 75 us against 46 for the other thread.)
   AffineBlocks blocks(nb);
 #pragma omp parallel
   blocks.run([&](std::int64_t b) {
@@ -369,8 +370,9 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
   // Then offsets, then each row copied to its place.
   detail::inclusive_scan_parallel(out.offsets.data() + 1, n);
   out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
-#pragma omp parallel for schedule(static)
-  for (std::int64_t b = 0; b < nb; ++b) {
+  AffineBlocks copies(nb);
+#pragma omp parallel
+  copies.run([&](std::int64_t b) {
     const std::size_t k0 = static_cast<std::size_t>(b) * detail::kRowBlock, k1 = std::min(n, k0 + detail::kRowBlock);
     const PIndex* part = sc.parts[static_cast<std::size_t>(b)].data();
     for (std::size_t k = k0; k < k1; ++k) {
@@ -380,7 +382,7 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
       PIndex* dst = out.indices.data() + out.offsets[i];
       for (Offset t = 0; t < len; ++t) dst[t] = src[t];
     }
-  }
+  });
 }
 
 // For each of n target points (coordinates tgt[a][i]), every binned point of `cells` closer than the

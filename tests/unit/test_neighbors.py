@@ -230,3 +230,33 @@ def test_bad_input(fn, kw, msg):
     args.update(kw)
     with pytest.raises(ValueError, match=msg):
         fn(**args)
+
+
+def test_system_update_wraps_the_fluid_in_the_binning_pass():
+    """update_neighbors wraps fluid positions on periodic axes in the same pass that bins them: the
+    columns end up exactly as a separate wrap leaves them (lo + fmod, as Box::wrap), closed axes
+    are untouched, and the list is that of the pre-wrapped positions."""
+    from edacsph import cases
+
+    sim = edacsph.Simulation(cases.get("poiseuille").make(nx=10), "edac", tf=1.0)
+    s, f, sc = sim.system, sim.scene.fluid, sim.scene
+    assert sc.periodic[0] and not sc.periodic[1]
+    L = sc.hi[0] - sc.lo[0]
+    x0, y0 = f["x"].copy(), f["y"].copy()
+    shifted = x0 + np.random.default_rng(3).integers(-3, 4, size=len(f)) * L
+    lo = sc.lo[0]
+    expect = lo + np.fmod(shifted - lo, L)
+    expect = np.where(expect < lo, expect + L, expect)
+    expect = np.where((shifted >= lo) & (shifted < sc.hi[0]), shifted, expect)
+    f["x"] = expect
+    s.update_neighbors(False)
+    np.testing.assert_array_equal(f["x"], expect)  # already in the box: unchanged
+    pre_wrapped = s.neighbor_lists()["fluid-fluid"]
+    f["x"] = shifted
+    s.update_neighbors(False)
+    np.testing.assert_array_equal(f["x"], expect)
+    np.testing.assert_array_equal(f["y"], y0)
+    lists = s.neighbor_lists()["fluid-fluid"]
+    np.testing.assert_array_equal(lists[0], pre_wrapped[0])
+    np.testing.assert_array_equal(lists[1], pre_wrapped[1])
+    assert np.any(shifted != expect)

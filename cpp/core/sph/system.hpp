@@ -80,13 +80,13 @@ class System {
     }
   }
 
-  // Rebuild every neighbour list; with `reorder`, first sort the fluid by cell (all properties move).
+  // Wrap the fluid into the box on periodic axes and rebuild every neighbour list; with `reorder`,
+  // first sort the fluid by cell (all properties move).
   // With `fluid_density`, the fluid-fluid part of the number density, sum_j W_ij, is summed while
   // the list is built (the distances are at hand there) and kept for the next number_density call,
   // which then only adds the walls: one pass over the list and the positions per step fewer.
   void update_neighbors(bool reorder, bool fluid_density = false) {
-    wrap_fluid();
-    fcells_.build(box_, radius_, fluid_->cpositions(), fluid_->size());
+    fcells_.build_wrapping(box_, radius_, fluid_->positions(), fluid_->size());  // wraps the fluid too
     if (reorder) {
       fluid_->permute(fcells_.order().data(), fluid_->size());
       fcells_.build(box_, radius_, fluid_->cpositions(), fluid_->size());
@@ -117,8 +117,10 @@ class System {
       }
       build_query_list(wcells_, fluid_->cpositions(), fluid_->size(), fw_);
       build_query_list(fcells_, wall_->cpositions(), wall_->size(), wf_);
-    } else {
-      fw_.indices.clear();  // empty rows; keeps the buffers (no allocation per step)
+    } else if (fw_.offsets.size() != fluid_->size() + 1 || !fw_.indices.empty()) {
+      // empty rows (kept buffers: no allocation per step); with no entries every offset is 0, so a
+      // list already empty for this many rows is left as it is
+      fw_.indices.clear();
       fw_.offsets.assign(fluid_->size() + 1, 0);
     }
   }
