@@ -58,6 +58,10 @@ endif()
 file(GLOB EDACSPH_BINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings/*.cpp)
 python_add_library(_core MODULE ${EDACSPH_BINDINGS} WITH_SOABI)
 target_link_libraries(_core PRIVATE edacsph_core pybind11::headers)
+# Hidden symbols, as pybind11 asks of a module: calls between the core's functions are then direct
+# (not through the PLT, as interposable exported symbols must be), and only the module's init
+# function is exported.
+set_target_properties(_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_options(_core PRIVATE $<$<CONFIG:Release>:-O3> -Wall -Wextra)
 # EIGEN_DONT_VECTORIZE: Eigen's own SIMD code calls FMA intrinsics directly when the target has them,
 # which -ffp-contract cannot switch off; the core only uses tiny fixed-size vectors, which the

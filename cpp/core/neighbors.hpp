@@ -309,7 +309,8 @@ inline void inclusive_scan_parallel(Offset* a, std::size_t n) {
 //
 // `row_done`, if given, is called as row_done(i, r2, m) for each row as it is found, from the
 // thread that found it: i the particle (input order), r2 the squared distances of its m entries in
-// row order (a kernel sum over them is then a row sum without a second pass over the list).
+// row order (a kernel sum over them is then a row sum without a second pass over the list). r2 is
+// the thread's own scratch, which row_done may overwrite (e.g. with kernel values, in place).
 struct NoRowFn {};
 
 template <int D, class RowFn = NoRowFn>

@@ -96,13 +96,12 @@ class System {
       ff_sigma_.resize(fluid_->size());
       double* out = ff_sigma_.data();
       with_kernel<D>(kernel_, h_, [&](const auto& kern) {
-        build_neighbor_list(fcells_, true, ff_, [&kern, out](std::size_t i, const double* r2, std::size_t m) {
-          RowScratch& rs = thread_row_scratch();
-          rs.ensure(m, 1);
-          double* w = rs.field(0);
+        // the kernel values overwrite the distances in the builder's scratch (no per-row lookup of
+        // a thread-local buffer: in a shared library each costs a call)
+        build_neighbor_list(fcells_, true, ff_, [&kern, out](std::size_t i, double* r2, std::size_t m) {
 #pragma omp simd
-          for (std::size_t t = 0; t < m; ++t) w[t] = kern.W(std::sqrt(r2[t]));
-          out[i] = ordered_sum(0.0, w, m);
+          for (std::size_t t = 0; t < m; ++t) r2[t] = kern.W(std::sqrt(r2[t]));
+          out[i] = ordered_sum(0.0, r2, m);
         });
       });
       ff_sigma_ready_ = true;
