@@ -7,7 +7,7 @@ stages of one step are also timed one by one (median over the timed steps).
 
     python benchmarks/bench_step.py [--nx 50 100 200] [--threads 1 2] [--stages] [--json out.json]
     python benchmarks/bench_step.py --overhead [--nx 100]
-    python benchmarks/bench_step.py --scaling [--nx 100 316 1000] [--rounds 9]
+    python benchmarks/bench_step.py --scaling [--nx 100 316 1000] [--rounds 9] [--pysph /usr/bin/python3]
 
 ``--scaling`` measures the 2-thread speed-up the way a user meets it, each thread count in a
 process of its own (switching the count inside one process can leave the second thread badly
@@ -16,18 +16,22 @@ drift of the machine falls on both) and two 1-thread runs at the same time. Repo
 the step's speed-up; that of ``tv_rates`` alone (a loop with no serial part, equal work per
 particle and no shared writes: what the machine gives a perfectly parallel loop in one process);
 and the throughput of the two concurrent processes over one (what the host gives two
-independent jobs). Quartiles over the rounds.
+independent jobs); with ``--pysph``, PySPH's own Taylor-Green EDAC on 1 and 2 threads (its OpenMP
+build both times) in the same round. Quartiles over the rounds.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -150,12 +154,49 @@ def _collect(proc: subprocess.Popen) -> dict[str, float]:
     return json.loads(out.strip().splitlines()[-1])
 
 
-def scaling(nxs: list[int], rounds: int, work: float) -> list[dict]:
-    """Per round, in fresh processes: 1 thread alone, 2 threads, and two 1-thread runs at once."""
-    print(f"{'nx':>5} {'N':>8} {'step x2 (q1 med q3)':>21} {'tv_rates x2':>17} {'2 processes':>17}")
+def _pysph_seconds_per_step(python: str, nx: int, threads: int, work: float) -> float:
+    """PySPH's Taylor-Green EDAC (its OpenMP build, OMP_NUM_THREADS=threads): seconds per step of
+    its solver loop, set-up and code generation excluded (pysph_run.py times the loop)."""
+    steps = max(50, int(work / (nx * nx)))
+    with tempfile.TemporaryDirectory(prefix="edacsph-pysph-") as d:
+        cmd = [python, str(Path(__file__).with_name("pysph_run.py")), "--example", "taylor_green"]
+        cmd += ["--scheme", "edac", "--nx", str(nx), "--tf", "1e9", "--dt", "1e-4", "-d", d]
+        cmd += ["--threads", "2", "--max-steps", str(steps)]  # --threads 2: the --openmp build
+        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    lines = [ln for ln in r.stdout.splitlines() if ln.startswith("PYSPH_RUN_JSON ")]
+    if r.returncode != 0 or not lines:
+        raise RuntimeError(f"PySPH run failed (exit {r.returncode}): {r.stderr.strip()[-300:]}")
+    out = json.loads(lines[-1].split(" ", 1)[1])
+    return out["run_wall"] / out["steps"]
+
+
+def _pysph_python(python: str | None) -> str | None:
+    """The interpreter to run PySPH with, or None (said why) when it cannot import PySPH."""
+    if python is None:
+        return None
+    try:
+        r = subprocess.run(
+            [python, "-c", "import pysph.examples.taylor_green"], capture_output=True, timeout=120
+        )
+        ok = r.returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        ok = False
+    if not ok:
+        print(f"PySPH is not importable by {python}: its column is left out")
+        return None
+    return python
+
+
+def scaling(nxs: list[int], rounds: int, work: float, pysph: str | None = None) -> list[dict]:
+    """Per round, in fresh processes: 1 thread alone, 2 threads, and two 1-thread runs at once;
+    with ``pysph`` (an interpreter that has PySPH), also PySPH's step on 1 and on 2 threads."""
+    pysph = _pysph_python(pysph)
+    head = f"{'nx':>5} {'N':>8} {'step x2 (q1 med q3)':>21} {'tv_rates x2':>17} {'2 processes':>17}"
+    print(head + (f" {'PySPH step x2':>17}" if pysph else ""))
     rows = []
     for nx in nxs:
-        step, ctrl, host = [], [], []
+        step, ctrl, host, peer = [], [], [], []
         for r in range(rounds):
             # alternate which comes first, so that a drift of the machine falls on both
             if r % 2 == 0:
@@ -169,18 +210,25 @@ def scaling(nxs: list[int], rounds: int, work: float) -> list[dict]:
             step.append(one["step"] / two["step"])
             ctrl.append(one["tv_rates"] / two["tv_rates"])
             host.append(2.0 * one["step"] / (0.5 * (both[0]["step"] + both[1]["step"])))
+            if pysph:
+                order = (1, 2) if r % 2 == 0 else (2, 1)
+                t = {k: _pysph_seconds_per_step(pysph, nx, k, work) for k in order}
+                peer.append(t[1] / t[2])
         n = nx * nx
-        rows.append(
-            dict(
-                nx=nx,
-                n=n,
-                rounds=rounds,
-                step_speedup=step,
-                tv_rates_speedup=ctrl,
-                two_process_throughput=host,
-            )
+        row = dict(
+            nx=nx,
+            n=n,
+            rounds=rounds,
+            step_speedup=step,
+            tv_rates_speedup=ctrl,
+            two_process_throughput=host,
         )
-        cells = [_quartiles(v) for v in (step, ctrl, host)]
+        series = [step, ctrl, host]
+        if pysph:
+            row["pysph_step_speedup"] = peer
+            series.append(peer)
+        rows.append(row)
+        cells = [_quartiles(v) for v in series]
         print(f"{nx:>5} {n:>8} " + " ".join(f"{a:>7.2f} {b:.2f} {c:.2f}" for a, b, c in cells))
     return rows
 
@@ -202,6 +250,11 @@ def main() -> None:
         help="2-thread speed-up, in fresh processes, against controls",
     )
     ap.add_argument("--rounds", type=int, default=9, help="rounds of --scaling")
+    ap.add_argument(
+        "--pysph",
+        metavar="PYTHON",
+        help="with --scaling: also PySPH's 2-thread speed-up, run by this interpreter",
+    )
     ap.add_argument("--worker", nargs=3, help=argparse.SUPPRESS)  # one --scaling process
     args = ap.parse_args()
     if args.worker:
@@ -216,7 +269,7 @@ def main() -> None:
             f"edacsph {edacsph.__version__}  openmp={edacsph.have_openmp()}  {platform.machine()}"
         )
         print("Taylor-Green, edac-tv: 2-thread speed-up, each thread count in a process of its own")
-        rows = scaling(args.nx, args.rounds, args.work)
+        rows = scaling(args.nx, args.rounds, args.work, args.pysph)
         if args.json:
             with open(args.json, "w") as fh:
                 json.dump(dict(case="taylor_green", scheme="edac-tv", scaling=rows), fh, indent=1)
