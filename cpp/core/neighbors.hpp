@@ -283,7 +283,7 @@ inline void inclusive_scan_parallel(Offset* a, std::size_t n) {
     const int nt = num_threads(), t = thread_num();
 #pragma omp single
     chunk_total.assign(static_cast<std::size_t>(nt) + 1, 0);
-    const std::int64_t b = nn * t / nt, e = nn * (t + 1) / nt;
+    const auto [b, e] = thread_share(nn, t, nt);
     Offset run = 0;
     for (std::int64_t i = b; i < e; ++i) a[i] = run += a[i];
     chunk_total[static_cast<std::size_t>(t) + 1] = run;

@@ -46,6 +46,13 @@ inline int num_threads() {
 #endif
 }
 
+// Thread t's contiguous share [begin, end) of n items split evenly among T threads, as a static
+// schedule splits them (shares differ by at most one item).
+struct Share {
+  std::int64_t begin, end;
+};
+inline Share thread_share(std::int64_t n, int t, int T) { return {n * t / T, n * (t + 1) / T}; }
+
 // Blocks 0..n-1 shared out among the threads of the next parallel region with affinity and
 // stealing: thread t first takes the blocks of its own contiguous range, [n t/T, n (t+1)/T), in
 // order, as a static schedule would give them (so the same thread keeps meeting the same data from
@@ -78,7 +85,7 @@ class AffineBlocks {
   struct alignas(64) Counter {
     std::atomic<std::int64_t> v{0};
   };
-  std::int64_t first(int t) const { return n_ * t / T_; }
+  std::int64_t first(int t) const { return thread_share(n_, t, T_).begin; }
   std::int64_t n_;
   int T_;
   std::array<Counter, kMax> next_{};

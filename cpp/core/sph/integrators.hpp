@@ -162,8 +162,7 @@ std::pair<std::string, std::int64_t> first_non_finite(const ParticleArray<D>& pa
   std::vector<int> bad(cols.size(), 0);
 #pragma omp parallel
   {
-    const std::int64_t t = thread_num(), nt = num_threads();
-    const std::int64_t b = n * t / nt, e = n * (t + 1) / nt;
+    const auto [b, e] = thread_share(n, thread_num(), num_threads());
     for (std::size_t k = 0; k < cols.size(); ++k) {
       const double* v = cols[k];
       double screen = 0.0;
