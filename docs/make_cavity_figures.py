@@ -1,0 +1,53 @@
+"""Errors and centreline figures of lid-driven cavity runs against Ghia, Ghia & Shin (1982).
+
+For each run directory (written by ``edacsph run cavity ...``): the centreline profiles averaged
+over the last ``--last`` snapshots, their errors at Ghia's interior points (flagged entries left
+out), the spread of u and v over those snapshots, and a PNG of the final snapshot's centrelines.
+Prints one Markdown table row per run, in the layout of ``docs/figures/cavity_re1000.md``.
+
+    python docs/make_cavity_figures.py RUN_DIR [RUN_DIR ...] [--last 5] [--figures docs/figures]
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from edacsph.analysis.cavity import average_profiles, ghia_errors, plot_centrelines
+from edacsph.io.hdf5 import list_snapshots, read_snapshot
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("runs", nargs="+", help="run directories")
+    ap.add_argument("--last", type=int, default=5, help="snapshots averaged (default 5)")
+    ap.add_argument("--figures", default=None, help="write cavity_re<Re>_nx<nx>_<scheme>.png here")
+    args = ap.parse_args()
+    if args.figures:
+        Path(args.figures).mkdir(parents=True, exist_ok=True)
+    print("| scheme | u max | u RMS | v max | v RMS | max | RMS | spread | t averaged |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for run in args.runs:
+        files = list_snapshots(run)
+        if not files:
+            raise SystemExit(f"{run}: no snapshots")
+        snap = read_snapshot(files[-1])
+        params = snap["params"]
+        re, nx = params["Re"], int(round(params["L"] / params["dx"]))
+        prof = average_profiles(run, args.last)
+        err = ghia_errors(prof, re)
+        times = prof["t"]
+        print(
+            f"| {snap['scheme']} | {err['u_max']:.4f} | {err['u_rms']:.4f} | {err['v_max']:.4f} | "
+            f"{err['v_rms']:.4f} | {err['max']:.4f} | {err['rms']:.4f} | {prof['spread']:.3f} | "
+            f"{times[0]:.1f} ... {times[-1]:.1f} |"
+        )
+        if args.figures:
+            final = average_profiles(run, 1)
+            name = f"cavity_re{re:g}_nx{nx}_{snap['scheme']}.png"
+            title = f"cavity Re = {re:g}, nx = {nx}, {snap['scheme']}, t = {float(snap['t']):.3g}"
+            plot_centrelines(final, Path(args.figures) / name, re, title=title)
+
+
+if __name__ == "__main__":
+    main()
