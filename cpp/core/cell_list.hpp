@@ -311,9 +311,7 @@ class CellList {
     std::vector<std::vector<PIndex>> parts;  // per block of rows
     std::vector<Offset> used;                // entries used in each part
     std::vector<Offset> row_start;           // start of each row in its part
-    std::vector<std::vector<double>> cand;   // per thread: candidate coordinates
-    std::vector<std::vector<PIndex>> cand_id;
-    std::vector<std::vector<std::int32_t>> mask;
+    std::vector<Offset> scan_totals;         // per-thread totals of the offsets' parallel scan
     std::atomic<bool> busy{false};
     Scratch() = default;
     Scratch(const Scratch&) {}  // a copied cell list starts with empty scratch

@@ -275,9 +275,9 @@ std::array<double, D> box_lengths(const Box<D>& box) {
 
 // a[0..n) <- its inclusive prefix sums, in parallel: each thread scans one contiguous chunk, then
 // adds the total of the chunks before it. Integer sums are exact, so any split gives the same result.
-inline void inclusive_scan_parallel(Offset* a, std::size_t n) {
+// chunk_total is scratch (kept by the caller, so that a steady state allocates nothing).
+inline void inclusive_scan_parallel(Offset* a, std::size_t n, std::vector<Offset>& chunk_total) {
   const auto nn = static_cast<std::int64_t>(n);
-  std::vector<Offset> chunk_total;
 #pragma omp parallel
   {
     const int nt = num_threads(), t = thread_num();
@@ -369,7 +369,7 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
     }
   });
   // Then offsets, then each row copied to its place.
-  detail::inclusive_scan_parallel(out.offsets.data() + 1, n);
+  detail::inclusive_scan_parallel(out.offsets.data() + 1, n, sc.scan_totals);
   out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
   AffineBlocks copies(nb);
 #pragma omp parallel
@@ -425,7 +425,7 @@ void build_query_list(const CellList<D>& cells, const CCols<D>& tgt, std::size_t
     }
     sc.used[static_cast<std::size_t>(b)] = static_cast<Offset>(used);
   }
-  detail::inclusive_scan_parallel(out.offsets.data() + 1, n);
+  detail::inclusive_scan_parallel(out.offsets.data() + 1, n, sc.scan_totals);
   out.indices.resize(static_cast<std::size_t>(out.offsets[n]));
 #pragma omp parallel for schedule(static)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(nblocks); ++b) {
