@@ -146,7 +146,7 @@ class CellList {
       const double* src = pos[a];
       double* xa = xs_[a].data();
       double* wb = back && per ? (*back)[a] : nullptr;
-      double l = lo[a], h = hi[a];
+      double l = std::numeric_limits<double>::infinity(), h = -l;  // this thread's share
       std::int64_t b = n;
 #pragma omp for schedule(static) nowait
       for (std::int64_t i = 0; i < n; ++i) {
