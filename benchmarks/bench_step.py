@@ -31,9 +31,9 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
+import suite  # benchmarks/suite.py, beside this script: its PySPH helpers
 
 import edacsph
 from edacsph import cases
@@ -158,16 +158,15 @@ def _pysph_seconds_per_step(python: str, nx: int, threads: int, work: float) -> 
     """PySPH's Taylor-Green EDAC (its OpenMP build, OMP_NUM_THREADS=threads): seconds per step of
     its solver loop, set-up and code generation excluded (pysph_run.py times the loop)."""
     steps = max(50, int(work / (nx * nx)))
+    peer = dict(example="taylor_green", scheme="edac")
     with tempfile.TemporaryDirectory(prefix="edacsph-pysph-") as d:
-        cmd = [python, str(Path(__file__).with_name("pysph_run.py")), "--example", "taylor_green"]
-        cmd += ["--scheme", "edac", "--nx", str(nx), "--tf", "1e9", "--dt", "1e-4", "-d", d]
-        cmd += ["--threads", "2", "--max-steps", str(steps)]  # --threads 2: the --openmp build
+        # threads=2 in the command selects PySPH's --openmp build; OMP_NUM_THREADS sets the count
+        cmd = suite.pysph_command(python, dict(nx=nx, dt=1e-4), peer, 1e9, 2, d, max_steps=steps)
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         r = subprocess.run(cmd, capture_output=True, text=True, env=env)
-    lines = [ln for ln in r.stdout.splitlines() if ln.startswith("PYSPH_RUN_JSON ")]
-    if r.returncode != 0 or not lines:
+    out = suite.json_line(r.stdout, "PYSPH_RUN_JSON ")
+    if r.returncode != 0 or out is None:
         raise RuntimeError(f"PySPH run failed (exit {r.returncode}): {r.stderr.strip()[-300:]}")
-    out = json.loads(lines[-1].split(" ", 1)[1])
     return out["run_wall"] / out["steps"]
 
 
@@ -175,15 +174,9 @@ def _pysph_python(python: str | None) -> str | None:
     """The interpreter to run PySPH with, or None (said why) when it cannot import PySPH."""
     if python is None:
         return None
-    try:
-        r = subprocess.run(
-            [python, "-c", "import pysph.examples.taylor_green"], capture_output=True, timeout=120
-        )
-        ok = r.returncode == 0
-    except (OSError, subprocess.TimeoutExpired):
-        ok = False
+    ok, why = suite.pysph_available(python)
     if not ok:
-        print(f"PySPH is not importable by {python}: its column is left out")
+        print(f"{why}: the PySPH column is left out")
         return None
     return python
 

@@ -222,7 +222,7 @@ def run_child(cmd: list[str], env: dict[str, str] | None, timeout: float) -> dic
         )
 
 
-def _json_line(text: str, prefix: str) -> dict[str, Any] | None:
+def json_line(text: str, prefix: str) -> dict[str, Any] | None:
     for line in reversed(text.splitlines()):
         if line.startswith(prefix):
             return json.loads(line[len(prefix) :])
@@ -363,7 +363,7 @@ def run_edacsph(spec: dict[str, Any], tf: float, threads: int, timeout: float) -
         peak_rss_kb=res["maxrss_kb"],
         process_wall=res["elapsed"],
     )
-    data = _json_line(res["stdout"], "EDACSPH_RUN_JSON ")
+    data = json_line(res["stdout"], "EDACSPH_RUN_JSON ")
     if data is None:
         rec.update(status="failed", message=_tail(res["stderr"]) or f"exit {res['rc']}")
         if res["timed_out"]:
@@ -558,7 +558,7 @@ def run_pysph(
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         res = run_child(cmd, env, timeout)
         rec.update(peak_rss_kb=res["maxrss_kb"], process_wall=res["elapsed"])
-        data = _json_line(res["stdout"], "PYSPH_RUN_JSON ")
+        data = json_line(res["stdout"], "PYSPH_RUN_JSON ")
         if data is None:
             rec.update(
                 status="failed",
