@@ -1,7 +1,7 @@
 """Bitwise determinism: the same run gives identical fields with 1 and 2 threads and when repeated.
 
-Every neighbour sum is gathered per particle in the stored row order (no atomics, no reduction
-across threads), and the neighbour lists are built in fixed blocks joined in block order, so the
+Every neighbour sum is gathered per particle in an order fixed by its row (no atomics, no
+reduction across threads), and the neighbour lists are built in fixed blocks joined in block order, so the
 thread count cannot change any floating-point sum."""
 
 from __future__ import annotations

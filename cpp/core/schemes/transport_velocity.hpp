@@ -27,17 +27,26 @@ struct TvParams {
   Vec<D> g = Vec<D>::Zero();
 };
 
-// p_avg_i = unweighted mean of p_j over every neighbour within the support, self and walls included.
+// Add p[idx[t]], t < n, to the partials s (entry t to partial t mod kRowLanes, as LaneSums does).
+inline void add_gathered(std::array<double, kRowLanes>& s, const PIndex* idx, std::size_t n, const double* p) {
+  const std::size_t whole = n / kRowLanes * kRowLanes;
+  for (std::size_t b = 0; b < whole; b += kRowLanes)
+    for (std::size_t l = 0; l < kRowLanes; ++l) s[l] += p[idx[b + l]];
+  for (std::size_t t = whole; t < n; ++t) s[t - whole] += p[idx[t]];
+}
+
+// p_avg_i = unweighted mean of p_j over every neighbour within the support, self and walls included
+// (summed in lanes: see LaneSums).
 inline double average_pressure_of(const NeighborList& ff, const NeighborList& fw, bool walls, const double* p,
                                   const double* pw, std::size_t i) {
-  double s = 0.0;
-  for (Offset k = ff.offsets[i]; k < ff.offsets[i + 1]; ++k) s += p[ff.indices[k]];
+  std::array<double, kRowLanes> s{};
+  add_gathered(s, ff.indices.data() + ff.offsets[i], static_cast<std::size_t>(ff.offsets[i + 1] - ff.offsets[i]), p);
   Offset cnt = ff.offsets[i + 1] - ff.offsets[i];
   if (walls) {
-    for (Offset k = fw.offsets[i]; k < fw.offsets[i + 1]; ++k) s += pw[fw.indices[k]];
+    add_gathered(s, fw.indices.data() + fw.offsets[i], static_cast<std::size_t>(fw.offsets[i + 1] - fw.offsets[i]), pw);
     cnt += fw.offsets[i + 1] - fw.offsets[i];
   }
-  return cnt > 0 ? s / static_cast<double>(cnt) : 0.0;
+  return cnt > 0 ? ((s[0] + s[1]) + (s[2] + s[3])) / static_cast<double>(cnt) : 0.0;
 }
 
 template <int D>
@@ -87,14 +96,14 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
   double* V2w = sys.work(2, nw).data();
   double* mrw = sys.work(3, nw).data();
 
-  // One row at a time: every entry's terms in one vectorised loop, then the sums in row order.
+  // One row at a time: every entry's terms in one vectorised loop, then the sums (LaneSums).
   // The equations are those of equations/*.hpp, evaluated with the divisions of each pair
   // replaced by three reciprocals (1/r in the kernel gradient, 1/(rho_i + rho_j), 1/(r^2 + eta2))
   // and per-particle factors (1/m_i, V_j^2, m_j/rho_j); the inter-particle averaged viscosity
   // 2 mu_i mu_j/(mu_i + mu_j) is written 2 nu rho_i rho_j/(rho_i + rho_j). This changes results at
   // the round-off level only (tests/unit/test_rates.py checks them against a direct NumPy
   // evaluation of the formulas). Each entry contributes one term per component to each sum, and
-  // the sums are formed in row order, so results do not depend on the thread count.
+  // the sums are formed in an order fixed by the rows, so results do not depend on the thread count.
   constexpr int kA = 0, kB = D, kDp = 2 * D, kFields = 2 * D + 1;
   const double nu = P.nu, eta2 = P.eta2, pb = P.pb, nu_e = P.nu_edac;
   const bool edac = P.edac;
@@ -176,17 +185,7 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
           return Xm;
         };
 
-        std::array<double, D> acc{}, acch{};
-        double dpdt = 0.0;
-        auto add = [&](double* const* F, std::size_t t0, std::size_t t1) {
-          for (std::size_t t = t0; t < t1; ++t) {
-            for (int a = 0; a < D; ++a) {
-              acc[a] += F[kA + a][t];
-              acch[a] += F[kB + a][t];
-            }
-            dpdt += F[kDp][t];
-          }
-        };
+        LaneSums<kFields> sums;
 
         // Fluid sources, with the artificial stress (V_i^2 + V_j^2)/m_i * 0.5 * (A_i + A_j) grad W,
         // A_j = rho_j u_j (x) (uhat_j - u_j).
@@ -195,7 +194,7 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
         std::array<double*, kFields> Fa{};
         for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
         double* const* F = Fa.data();
-        row_simd(box, ff, i, xi, xf,
+        row_simd(box, ff, i, xi, xf, rs,
                  [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
                      EDACSPH_INLINE {
                        const double Fr = kern.F(r);
@@ -217,29 +216,32 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
                        }
                        (void)ru2, (void)w2;
                      });
-        // No self term in any rate: the row is summed around the particle itself.
+        // No self term in any rate: its entry (zero already, F(0) = 0) is cleared, as is the padding.
         const std::size_t self = find_in_row(ff.indices.data() + ff.offsets[i], n, static_cast<PIndex>(i));
-        add(F, 0, std::min(self, n));
-        if (self < n) add(F, self + 1, n);
+        if (self < n)
+          for (int k = 0; k < kFields; ++k) F[k][self] = 0.0;
+        clear_padding<kFields>(F, n);
+        sums.add(F, padded_row_length(n));
 
         if (walls) {
           n = row_length(fw, i);
           rs.ensure(n, kFields);
           for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
-          row_simd(box, fw, i, xi, xw,
+          row_simd(box, fw, i, xi, xw, rs,
                    [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
                        EDACSPH_INLINE {
                          const double Fr = kern.F(r);
                          common(t, F, Fr * x0, Fr * x1, Fr * x2, r2, Fr, mrw[j], rhow[j], V2w[j], pw[j], uw[0][j],
                                 uw[1][j], uw[D - 1][j], ugw[0][j], ugw[1][j], ugw[D - 1][j]);
                        });
-          add(F, 0, n);
+          clear_padding<kFields>(F, n);
+          sums.add(F, padded_row_length(n));
         }
         for (int a = 0; a < D; ++a) {
-          au[a][i] = acc[a] + gvec[a];
-          ah[a][i] = acch[a];
+          au[a][i] = sums.total(kA + a) + gvec[a];
+          ah[a][i] = sums.total(kB + a);
         }
-        if (edac) ap[i] = dpdt;
+        if (edac) ap[i] = sums.total(kDp);
       }
     });
   }

@@ -1,14 +1,16 @@
 // The pair loop, written once: every stage of every scheme is a gather over CSR neighbour rows.
 //
 // for_each_particle runs destinations in parallel; for_each_pair folds one destination's row in its
-// stored order. Each destination's sums are therefore formed in the same order whatever the thread
-// count: results are bitwise identical with 1 or N threads, and no atomics are needed.
+// stored order, the row-wise loops below in an order fixed by the row as well. Each destination's
+// sums are therefore formed in the same order whatever the thread count: results are bitwise
+// identical with 1 or N threads, and no atomics are needed.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 #include <vector>
 
@@ -83,23 +85,43 @@ inline void for_each_pair(const Box<D>& box, const NeighborList& nl, std::size_t
 // A stage that wants vectorised arithmetic takes a destination's row in two passes: first every
 // entry's terms, in one loop over the row that the compiler turns into SIMD code (gathers of the
 // source columns, minimum image by selects, sqrt, kernel, the equation's arithmetic), written to
-// per-thread buffers; then the sums, in the row's stored order, one addition at a time. Every sum
-// is thus the same sequence of roundings as the for_each_pair fold it replaces, whatever the
-// vector width or the thread count. Buffers are per thread and reused: no allocation in a steady
-// state.
+// per-thread buffers; then the sums, in four interleaved partial sums (LaneSums) whose every
+// addition is placed by the entry's position in the row alone. Sums are thus the same sequence of
+// roundings whatever the vector width or the thread count (they differ from a for_each_pair fold
+// of the same row at the round-off level: the order is another one). Buffers are per thread and
+// reused: no allocation in a steady state.
 
-// Per-thread scratch: `nfields` arrays of `cap` doubles.
+// A row-wise loop (row_simd) runs over its row rounded up to a whole number of these entries, the
+// padding repeating the row's last source, so that every entry is computed by the vector code and
+// none by the compiler's scalar remainder loop (5 % fewer samples in tv_rates, Taylor-Green
+// nx = 100); the sums (LaneSums) then take whole blocks too.
+constexpr std::size_t kRowLanes = 4;
+
+inline std::size_t padded_row_length(std::size_t n) { return (n + kRowLanes - 1) / kRowLanes * kRowLanes; }
+
+// Per-thread scratch: `nfields` arrays of `cap` doubles, and a padded copy of a row's indices.
 struct RowScratch {
   std::vector<double> buf;
+  std::vector<PIndex> row;
   std::size_t cap = 0;
   int nfields = 0;
+  // Room for a row of n entries and its padding (row_simd writes up to padded_row_length(n)).
   void ensure(std::size_t n, int fields) {
+    n = padded_row_length(n);
     if (n <= cap && fields <= nfields) return;
     if (n > cap) cap = std::max<std::size_t>(64, n + n / 2);
     nfields = std::max(fields, nfields);
     buf.assign(cap * static_cast<std::size_t>(nfields), 0.0);
   }
   double* field(int k) { return buf.data() + cap * static_cast<std::size_t>(k); }
+  // idx[0..n) followed by copies of idx[n - 1] up to padded_row_length(n) (n > 0).
+  const PIndex* padded_row(const PIndex* idx, std::size_t n) {
+    const std::size_t np = padded_row_length(n);
+    if (row.size() < np) row.resize(std::max<std::size_t>(64, np + np / 2));
+    std::copy(idx, idx + n, row.begin());
+    std::fill(row.begin() + static_cast<std::ptrdiff_t>(n), row.begin() + static_cast<std::ptrdiff_t>(np), idx[n - 1]);
+    return row.data();
+  }
 };
 
 // Returned by a call that is not inlined, so that a loop fetches its thread's scratch once.
@@ -188,17 +210,21 @@ inline void row_simd_impl(const PIndex* idx, std::size_t n, const Vec<D>& xi, co
 
 // Call e(t, j, x, y, z, r^2, r) for every entry t of row i of `nl` (sources at columns xs), with
 // x_ij = (x, y, z) (z = 0 in 2D), r^2 and r exactly as for_each_pair computes them, in one loop
-// meant to vectorise: e should only compute and store into per-entry buffers at t. (Scalars rather
+// meant to vectorise: e should only compute and store into per-entry buffers at t. e is also
+// called for the padding entries n <= t < padded_row_length(n), with the row's last source j, so
+// its buffers need that room (RowScratch::ensure gives it); their values are not to be summed. (Scalars rather
 // than a small array: GCC does not vectorise a loop with an aggregate in it.) Returns the row length.
 template <int D, class E>
 inline std::size_t row_simd(const Box<D>& box, const NeighborList& nl, std::size_t i, const Vec<D>& xi,
-                            const CCols<D>& xs, const E& e) {
+                            const CCols<D>& xs, RowScratch& rs, const E& e) {
   const PIndex* idx = nl.indices.data() + nl.offsets[i];
   const auto n = static_cast<std::size_t>(nl.offsets[i + 1] - nl.offsets[i]);
+  const std::size_t np = padded_row_length(n);
+  if (np != n) idx = rs.padded_row(idx, n);
   std::array<double, D> L{};
   const unsigned per = detail::periodic_mask(box, L);
   detail::with_periodic_mask<D>(
-      per, [&](auto PER) { detail::row_simd_impl<D, decltype(PER)::value>(idx, n, xi, xs, L, e); });
+      per, [&](auto PER) { detail::row_simd_impl<D, decltype(PER)::value>(idx, np, xi, xs, L, e); });
   return n;
 }
 
@@ -212,6 +238,37 @@ inline double ordered_sum(double s, const double* v, std::size_t n) {
   return s;
 }
 
+// Sums of K fields over the entries of one or more rows, in kRowLanes interleaved partial sums:
+// entry t of a row goes to partial t mod kRowLanes, each partial adds its entries in row order,
+// and total() joins the partials in a fixed tree. The order of every addition is thus fixed by the
+// rows alone (not by the vector width or the thread count), and the additions of a block of
+// entries are independent, so they run as one vector add instead of a chain of dependent ones.
+template <int K>
+struct LaneSums {
+  static_assert(kRowLanes == 4, "Lanes and total() are four partials");
+  // A GNU vector (GCC and Clang): elementwise arithmetic, one vector add where the target has it.
+  typedef double Lanes __attribute__((vector_size(kRowLanes * sizeof(double))));
+  std::array<Lanes, K> s{};
+  static Lanes load(const double* v) {
+    Lanes x;
+    std::memcpy(&x, v, sizeof x);
+    return x;
+  }
+  // Add entries [0, np) of F[0..K), np a multiple of kRowLanes; entries not to count must be zero.
+  void add(double* const* F, std::size_t np) {
+    for (std::size_t b = 0; b < np; b += kRowLanes)
+      for (int k = 0; k < K; ++k) s[k] += load(F[k] + b);
+  }
+  double total(int k) const { return (s[k][0] + s[k][1]) + (s[k][2] + s[k][3]); }
+};
+
+// Zero entries [n, padded_row_length(n)) of F[0..K) (the padding row_simd computed).
+template <int K>
+inline void clear_padding(double* const* F, std::size_t n) {
+  for (int k = 0; k < K; ++k)
+    for (std::size_t t = n; t < padded_row_length(n); ++t) F[k][t] = 0.0;
+}
+
 // The sum over row i of W(r_ij), added to s in row order.
 template <int D, class K>
 inline double row_kernel_sum(const Box<D>& box, const NeighborList& nl, std::size_t i, const Vec<D>& xi,
@@ -219,7 +276,7 @@ inline double row_kernel_sum(const Box<D>& box, const NeighborList& nl, std::siz
   const std::size_t n = row_length(nl, i);
   rs.ensure(n, 1);
   double* w = rs.field(0);
-  row_simd(box, nl, i, xi, xs,
+  row_simd(box, nl, i, xi, xs, rs,
            [&](std::size_t t, std::size_t, double, double, double, double, double r)
                EDACSPH_INLINE { w[t] = kern.W(r); });
   return ordered_sum(s, w, n);
