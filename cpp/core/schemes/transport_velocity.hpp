@@ -28,7 +28,7 @@ struct TvParams {
 };
 
 // Add p[idx[t]], t < n, to the partials s (entry t to partial t mod kRowLanes, as LaneSums does).
-inline void add_gathered(std::array<double, kRowLanes>& s, const PIndex* idx, std::size_t n, const double* p) {
+inline void add_gathered(RowLanes& s, const PIndex* idx, std::size_t n, const double* p) {
   const std::size_t whole = n / kRowLanes * kRowLanes;
   for (std::size_t b = 0; b < whole; b += kRowLanes)
     for (std::size_t l = 0; l < kRowLanes; ++l) s[l] += p[idx[b + l]];
@@ -39,14 +39,14 @@ inline void add_gathered(std::array<double, kRowLanes>& s, const PIndex* idx, st
 // (summed in lanes: see LaneSums).
 inline double average_pressure_of(const NeighborList& ff, const NeighborList& fw, bool walls, const double* p,
                                   const double* pw, std::size_t i) {
-  std::array<double, kRowLanes> s{};
+  RowLanes s{};
   add_gathered(s, ff.indices.data() + ff.offsets[i], static_cast<std::size_t>(ff.offsets[i + 1] - ff.offsets[i]), p);
   Offset cnt = ff.offsets[i + 1] - ff.offsets[i];
   if (walls) {
     add_gathered(s, fw.indices.data() + fw.offsets[i], static_cast<std::size_t>(fw.offsets[i + 1] - fw.offsets[i]), pw);
     cnt += fw.offsets[i + 1] - fw.offsets[i];
   }
-  return cnt > 0 ? ((s[0] + s[1]) + (s[2] + s[3])) / static_cast<double>(cnt) : 0.0;
+  return cnt > 0 ? join_lanes(s) / static_cast<double>(cnt) : 0.0;
 }
 
 template <int D>

@@ -232,10 +232,24 @@ inline std::size_t row_length(const NeighborList& nl, std::size_t i) {
   return static_cast<std::size_t>(nl.offsets[i + 1] - nl.offsets[i]);
 }
 
-// s + v[0] + v[1] + ... one addition at a time, in order (the fold of a for_each_pair loop).
-inline double ordered_sum(double s, const double* v, std::size_t n) {
-  for (std::size_t t = 0; t < n; ++t) s += v[t];
-  return s;
+// kRowLanes partial sums as a GNU vector (GCC and Clang): elementwise arithmetic, one vector add
+// where the target has one.
+typedef double RowLanes __attribute__((vector_size(kRowLanes * sizeof(double))));
+
+inline RowLanes load_lanes(const double* v) {
+  RowLanes x;
+  std::memcpy(&x, v, sizeof x);
+  return x;
+}
+
+// The partials joined in a fixed tree: pairs of neighbours, then pairs of pairs, ...
+inline double join_lanes(const RowLanes& s) {
+  static_assert(kRowLanes == 4 || kRowLanes == 8, "join_lanes is written for 4 or 8 partials");
+  if constexpr (kRowLanes == 4) {
+    return (s[0] + s[1]) + (s[2] + s[3]);
+  } else {
+    return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+  }
 }
 
 // Sums of K fields over the entries of one or more rows, in kRowLanes interleaved partial sums:
@@ -245,22 +259,25 @@ inline double ordered_sum(double s, const double* v, std::size_t n) {
 // entries are independent, so they run as one vector add instead of a chain of dependent ones.
 template <int K>
 struct LaneSums {
-  static_assert(kRowLanes == 4, "Lanes and total() are four partials");
-  // A GNU vector (GCC and Clang): elementwise arithmetic, one vector add where the target has it.
-  typedef double Lanes __attribute__((vector_size(kRowLanes * sizeof(double))));
-  std::array<Lanes, K> s{};
-  static Lanes load(const double* v) {
-    Lanes x;
-    std::memcpy(&x, v, sizeof x);
-    return x;
-  }
+  std::array<RowLanes, K> s{};
   // Add entries [0, np) of F[0..K), np a multiple of kRowLanes; entries not to count must be zero.
   void add(double* const* F, std::size_t np) {
     for (std::size_t b = 0; b < np; b += kRowLanes)
-      for (int k = 0; k < K; ++k) s[k] += load(F[k] + b);
+      for (int k = 0; k < K; ++k) s[k] += load_lanes(F[k] + b);
   }
-  double total(int k) const { return (s[k][0] + s[k][1]) + (s[k][2] + s[k][3]); }
+  double total(int k) const { return join_lanes(s[k]); }
 };
+
+// The sum of v[0..n) in LaneSums' order (as if padded with zeros to whole blocks).
+inline double lane_sum(const double* v, std::size_t n) {
+  RowLanes s{};
+  const std::size_t whole = n / kRowLanes * kRowLanes;
+  for (std::size_t b = 0; b < whole; b += kRowLanes) s += load_lanes(v + b);
+  RowLanes tail{};
+  for (std::size_t t = whole; t < n; ++t) tail[t - whole] = v[t];
+  s += tail;
+  return join_lanes(s);
+}
 
 // Zero entries [n, padded_row_length(n)) of F[0..K) (the padding row_simd computed).
 template <int K>
@@ -269,7 +286,7 @@ inline void clear_padding(double* const* F, std::size_t n) {
     for (std::size_t t = n; t < padded_row_length(n); ++t) F[k][t] = 0.0;
 }
 
-// The sum over row i of W(r_ij), added to s in row order.
+// The sum over row i of W(r_ij) (lane_sum's order), added to s.
 template <int D, class K>
 inline double row_kernel_sum(const Box<D>& box, const NeighborList& nl, std::size_t i, const Vec<D>& xi,
                              const CCols<D>& xs, const K& kern, RowScratch& rs, double s) {
@@ -279,7 +296,7 @@ inline double row_kernel_sum(const Box<D>& box, const NeighborList& nl, std::siz
   row_simd(box, nl, i, xi, xs, rs,
            [&](std::size_t t, std::size_t, double, double, double, double, double r)
                EDACSPH_INLINE { w[t] = kern.W(r); });
-  return ordered_sum(s, w, n);
+  return s + lane_sum(w, n);
 }
 
 // The position of `self` in a row of n indices, or n if it is not there.

@@ -101,7 +101,7 @@ class System {
         build_neighbor_list(fcells_, true, ff_, [&kern, out](std::size_t i, double* r2, std::size_t m) {
 #pragma omp simd
           for (std::size_t t = 0; t < m; ++t) r2[t] = kern.W(std::sqrt(r2[t]));
-          out[i] = ordered_sum(0.0, r2, m);
+          out[i] = lane_sum(r2, m);
         });
       });
       ff_sigma_ready_ = true;
