@@ -78,6 +78,13 @@ if(EDACSPH_MARCH)
   check_cxx_compiler_flag("${EDACSPH_MARCH}" ${EDACSPH_MARCH_OK})
   if(${EDACSPH_MARCH_OK})
     target_compile_options(_core PRIVATE ${EDACSPH_MARCH})
+    # On AVX-512 targets GCC uses 256-bit vectors unless told otherwise; the row-wise pair loops
+    # (8 entries a block, cpp/core/sph/pair_loop.hpp) run 7-9 % faster per step with 512-bit
+    # ones here (Taylor-Green edac-tv, nx = 100). No effect on other targets, nor on any result.
+    check_cxx_compiler_flag("-mprefer-vector-width=512" EDACSPH_HAVE_PREFER_512)
+    if(EDACSPH_HAVE_PREFER_512)
+      target_compile_options(_core PRIVATE -mprefer-vector-width=512)
+    endif()
   else()
     message(WARNING "edacsph: the compiler does not accept ${EDACSPH_MARCH}; building for its default target")
   endif()

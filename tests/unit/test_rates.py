@@ -189,14 +189,15 @@ def test_number_density_summed_during_the_neighbour_build(case, kernel):
     s.number_density(True)
     np.testing.assert_allclose(f["sigma"], separate, rtol=1e-14, atol=0)
     np.testing.assert_array_equal(f["rho"], f["m"] * f["sigma"])
-    # used once: move the fluid (without a new list) and the next call sees the new positions
-    f["x"] = f["x"] + 1e-3 * sim.scene.dx
+    # used once: move the fluid (keeping the lists) and the next call sums at the new positions,
+    # as does every call after it, bitwise alike
+    f["x"] = f["x"] + 1e-3 * sim.scene.dx * np.sin(np.arange(len(f)))  # along x: periodic in every case
     s.number_density(True)
     moved = f["sigma"].copy()
-    s.update_neighbors(False)  # same lists (the shift is tiny), no build-time sums
+    assert np.abs(moved - separate).max() > 1e-9 * np.abs(separate).max()
+    f["sigma"] = np.zeros(len(f))
     s.number_density(True)
     np.testing.assert_array_equal(moved, f["sigma"])
-    assert not np.array_equal(moved, separate)
 
 
 @pytest.mark.parametrize(

@@ -85,7 +85,7 @@ inline void for_each_pair(const Box<D>& box, const NeighborList& nl, std::size_t
 // A stage that wants vectorised arithmetic takes a destination's row in two passes: first every
 // entry's terms, in one loop over the row that the compiler turns into SIMD code (gathers of the
 // source columns, minimum image by selects, sqrt, kernel, the equation's arithmetic), written to
-// per-thread buffers; then the sums, in four interleaved partial sums (LaneSums) whose every
+// per-thread buffers; then the sums, in kRowLanes interleaved partial sums (LaneSums) whose every
 // addition is placed by the entry's position in the row alone. Sums are thus the same sequence of
 // roundings whatever the vector width or the thread count (they differ from a for_each_pair fold
 // of the same row at the round-off level: the order is another one). Buffers are per thread and
@@ -94,8 +94,10 @@ inline void for_each_pair(const Box<D>& box, const NeighborList& nl, std::size_t
 // A row-wise loop (row_simd) runs over its row rounded up to a whole number of these entries, the
 // padding repeating the row's last source, so that every entry is computed by the vector code and
 // none by the compiler's scalar remainder loop (5 % fewer samples in tv_rates, Taylor-Green
-// nx = 100); the sums (LaneSums) then take whole blocks too.
-constexpr std::size_t kRowLanes = 4;
+// nx = 100); the sums (LaneSums) then take whole blocks too. Eight: one 512-bit vector of doubles
+// (two 256-bit ones elsewhere). A constant of the source, not of the target, because it fixes the
+// order of the sums: every build sums in the same order.
+constexpr std::size_t kRowLanes = 8;
 
 inline std::size_t padded_row_length(std::size_t n) { return (n + kRowLanes - 1) / kRowLanes * kRowLanes; }
 
