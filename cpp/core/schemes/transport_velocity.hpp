@@ -27,26 +27,15 @@ struct TvParams {
   Vec<D> g = Vec<D>::Zero();
 };
 
-// Add p[idx[t]], t < n, to the partials s (entry t to partial t mod kRowLanes, as LaneSums does).
-inline void add_gathered(RowLanes& s, const PIndex* idx, std::size_t n, const double* p) {
-  const std::size_t whole = n / kRowLanes * kRowLanes;
-  for (std::size_t b = 0; b < whole; b += kRowLanes)
-    for (std::size_t l = 0; l < kRowLanes; ++l) s[l] += p[idx[b + l]];
-  for (std::size_t t = whole; t < n; ++t) s[t - whole] += p[idx[t]];
-}
-
 // p_avg_i = unweighted mean of p_j over every neighbour within the support, self and walls included
-// (summed in lanes: see LaneSums).
-inline double average_pressure_of(const NeighborList& ff, const NeighborList& fw, bool walls, const double* p,
-                                  const double* pw, std::size_t i) {
-  RowLanes s{};
-  add_gathered(s, ff.indices.data() + ff.offsets[i], static_cast<std::size_t>(ff.offsets[i + 1] - ff.offsets[i]), p);
-  Offset cnt = ff.offsets[i + 1] - ff.offsets[i];
-  if (walls) {
-    add_gathered(s, fw.indices.data() + fw.offsets[i], static_cast<std::size_t>(fw.offsets[i + 1] - fw.offsets[i]), pw);
-    cnt += fw.offsets[i + 1] - fw.offsets[i];
-  }
-  return cnt > 0 ? join_lanes(s) / static_cast<double>(cnt) : 0.0;
+// (fluid row rf, wall row rw; summed in LaneSums' order; buf: room for either padded row).
+inline double average_pressure_of(const PaddedRow& rf, const PaddedRow& rw, const double* p, const double* pw,
+                                  double* buf) {
+  LaneSums<1> s;
+  add_gathered(s, rf, p, buf);
+  add_gathered(s, rw, pw, buf);
+  const std::size_t cnt = rf.n + rw.n;
+  return cnt > 0 ? s.total(0) / static_cast<double>(cnt) : 0.0;
 }
 
 template <int D>
@@ -56,8 +45,12 @@ void average_pressure(System<D>& sys) {
   double* pavg = f.data("pavg");
   const bool walls = sys.has_wall();
   const double* pw = walls ? sys.wall().data("p") : p;
-  for_each_particle(f.size(),
-                    [&](std::size_t i) { pavg[i] = average_pressure_of(sys.ff(), sys.fw(), walls, p, pw, i); });
+  for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
+    const PaddedRow rf = rs.row_of(sys.ff(), i, 0);
+    const PaddedRow rw = walls ? rs.row_of(sys.fw(), i, 1) : PaddedRow{};
+    rs.ensure(std::max(rf.n, rw.n), 1);
+    pavg[i] = average_pressure_of(rf, rw, p, pw, rs.field(0));
+  });
 }
 
 template <int D, class K>
@@ -142,9 +135,16 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
         const Vec<D> xi = load<D>(xf, i);
         const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
         const double rhoi = rho[i], pi = p[i], Vi = 1.0 / sig[i];
+        const PaddedRow rf = rs.row_of(ff, i, 0);
+        const PaddedRow rw = walls ? rs.row_of(fw, i, 1) : PaddedRow{};
+        rs.ensure(std::max(rf.n, rw.n), kFields);
+        std::array<double*, kFields> Fa{};
+        for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
+        double* const* F = Fa.data();
         // The neighbour average of p (Ramachandran & Puri's p_avg) over this row, here rather than in
-        // a pass of its own: the row's indices and p_j are then read from cache for the terms below.
-        const double pa = pavg ? (pavg[i] = average_pressure_of(ff, fw, walls, p, pw, i)) : 0.0;
+        // a pass of its own: the row's indices and p_j are then read from cache for the terms below
+        // (F[kDp] serves as its buffer until the terms overwrite it).
+        const double pa = pavg ? (pavg[i] = average_pressure_of(rf, rw, p, pw, F[kDp])) : 0.0;
         const double inv_mi = 1.0 / m[i];
         // A_i = rho_i u_i (x) (uhat_i - u_i), as scalars (a matrix read in the loop stops GCC
         // from vectorising it).
@@ -189,12 +189,7 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
 
         // Fluid sources, with the artificial stress (V_i^2 + V_j^2)/m_i * 0.5 * (A_i + A_j) grad W,
         // A_j = rho_j u_j (x) (uhat_j - u_j).
-        std::size_t n = row_length(ff, i);
-        rs.ensure(n, kFields);
-        std::array<double*, kFields> Fa{};
-        for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
-        double* const* F = Fa.data();
-        row_simd(box, ff, i, xi, xf, rs,
+        row_simd(box, rf, xi, xf,
                  [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
                      EDACSPH_INLINE {
                        const double Fr = kern.F(r);
@@ -216,26 +211,18 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
                        }
                        (void)ru2, (void)w2;
                      });
-        // No self term in any rate: its entry (zero already, F(0) = 0) is cleared, as is the padding.
-        const std::size_t self = find_in_row(ff.indices.data() + ff.offsets[i], n, static_cast<PIndex>(i));
-        if (self < n)
-          for (int k = 0; k < kFields; ++k) F[k][self] = 0.0;
-        clear_padding<kFields>(F, n);
-        sums.add(F, padded_row_length(n));
+        // No self term in any rate (its terms are zero already, F(0) = 0, and left out of the sums).
+        sums.add(F, rf, static_cast<std::int64_t>(i));
 
         if (walls) {
-          n = row_length(fw, i);
-          rs.ensure(n, kFields);
-          for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
-          row_simd(box, fw, i, xi, xw, rs,
+          row_simd(box, rw, xi, xw,
                    [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
                        EDACSPH_INLINE {
                          const double Fr = kern.F(r);
                          common(t, F, Fr * x0, Fr * x1, Fr * x2, r2, Fr, mrw[j], rhow[j], V2w[j], pw[j], uw[0][j],
                                 uw[1][j], uw[D - 1][j], ugw[0][j], ugw[1][j], ugw[D - 1][j]);
                        });
-          clear_padding<kFields>(F, n);
-          sums.add(F, padded_row_length(n));
+          sums.add(F, rw);
         }
         for (int a = 0; a < D; ++a) {
           au[a][i] = sums.total(kA + a) + gvec[a];

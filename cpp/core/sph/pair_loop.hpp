@@ -101,13 +101,23 @@ constexpr std::size_t kRowLanes = 8;
 
 inline std::size_t padded_row_length(std::size_t n) { return (n + kRowLanes - 1) / kRowLanes * kRowLanes; }
 
-// Per-thread scratch: `nfields` arrays of `cap` doubles, and a padded copy of a row's indices.
+// A row of a neighbour list as the row-wise loops take it: n entries, their source indices as
+// 64-bit integers (with 32-bit ones in the loop GCC takes 16 entries an iteration at 512 bits:
+// two vectors of every double, registers spilled, every other row in its remainder loop), padded
+// to padded_row_length(n) with copies of the last.
+struct PaddedRow {
+  const std::int64_t* idx = nullptr;
+  std::size_t n = 0;
+  std::size_t padded() const { return padded_row_length(n); }
+};
+
+// Per-thread scratch: `nfields` arrays of `cap` doubles, and two padded rows.
 struct RowScratch {
   std::vector<double> buf;
-  std::vector<PIndex> row;
+  std::array<std::vector<std::int64_t>, 2> rows;
   std::size_t cap = 0;
   int nfields = 0;
-  // Room for a row of n entries and its padding (row_simd writes up to padded_row_length(n)).
+  // Room for rows of up to n entries and their padding (row_simd writes up to padded_row_length(n)).
   void ensure(std::size_t n, int fields) {
     n = padded_row_length(n);
     if (n <= cap && fields <= nfields) return;
@@ -116,13 +126,18 @@ struct RowScratch {
     buf.assign(cap * static_cast<std::size_t>(nfields), 0.0);
   }
   double* field(int k) { return buf.data() + cap * static_cast<std::size_t>(k); }
-  // idx[0..n) followed by copies of idx[n - 1] up to padded_row_length(n) (n > 0).
-  const PIndex* padded_row(const PIndex* idx, std::size_t n) {
+  // Row i of nl, padded, in slot 0 or 1 (valid until the slot's next use).
+  PaddedRow row_of(const NeighborList& nl, std::size_t i, int slot = 0) {
+    const PIndex* idx = nl.indices.data() + nl.offsets[i];
+    const auto n = static_cast<std::size_t>(nl.offsets[i + 1] - nl.offsets[i]);
+    if (n == 0) return {};
     const std::size_t np = padded_row_length(n);
+    auto& row = rows[static_cast<std::size_t>(slot)];
     if (row.size() < np) row.resize(std::max<std::size_t>(64, np + np / 2));
-    std::copy(idx, idx + n, row.begin());
-    std::fill(row.begin() + static_cast<std::ptrdiff_t>(n), row.begin() + static_cast<std::ptrdiff_t>(np), idx[n - 1]);
-    return row.data();
+    std::int64_t* r = row.data();
+    for (std::size_t t = 0; t < n; ++t) r[t] = idx[t];
+    for (std::size_t t = n; t < np; ++t) r[t] = idx[n - 1];
+    return {r, n};
   }
 };
 
@@ -178,7 +193,7 @@ inline void with_periodic_mask(unsigned per, F&& f) {
 }
 
 template <int D, unsigned PER, class E>
-inline void row_simd_impl(const PIndex* idx, std::size_t n, const Vec<D>& xi, const CCols<D>& xs,
+inline void row_simd_impl(const std::int64_t* idx, std::size_t n, const Vec<D>& xi, const CCols<D>& xs,
                           const std::array<double, D>& L, const E& e) {
   const double x0 = xi[0], x1 = xi[1], x2 = xi[D - 1];
   const double* s0 = xs[0];
@@ -210,24 +225,19 @@ inline void row_simd_impl(const PIndex* idx, std::size_t n, const Vec<D>& xi, co
 }
 }  // namespace detail
 
-// Call e(t, j, x, y, z, r^2, r) for every entry t of row i of `nl` (sources at columns xs), with
+// Call e(t, j, x, y, z, r^2, r) for every entry t of a padded row (sources at columns xs), with
 // x_ij = (x, y, z) (z = 0 in 2D), r^2 and r exactly as for_each_pair computes them, in one loop
 // meant to vectorise: e should only compute and store into per-entry buffers at t. e is also
-// called for the padding entries n <= t < padded_row_length(n), with the row's last source j, so
-// its buffers need that room (RowScratch::ensure gives it); their values are not to be summed. (Scalars rather
-// than a small array: GCC does not vectorise a loop with an aggregate in it.) Returns the row length.
+// called for the padding entries n <= t < r.padded(), with the row's last source j, so its
+// buffers need that room (RowScratch::ensure gives it); LaneSums leaves their values out. (Scalars
+// rather than a small array: GCC does not vectorise a loop with an aggregate in it.)
 template <int D, class E>
-inline std::size_t row_simd(const Box<D>& box, const NeighborList& nl, std::size_t i, const Vec<D>& xi,
-                            const CCols<D>& xs, RowScratch& rs, const E& e) {
-  const PIndex* idx = nl.indices.data() + nl.offsets[i];
-  const auto n = static_cast<std::size_t>(nl.offsets[i + 1] - nl.offsets[i]);
-  const std::size_t np = padded_row_length(n);
-  if (np != n) idx = rs.padded_row(idx, n);
+inline void row_simd(const Box<D>& box, const PaddedRow& r, const Vec<D>& xi, const CCols<D>& xs, const E& e) {
+  if (r.n == 0) return;
   std::array<double, D> L{};
   const unsigned per = detail::periodic_mask(box, L);
   detail::with_periodic_mask<D>(
-      per, [&](auto PER) { detail::row_simd_impl<D, decltype(PER)::value>(idx, np, xi, xs, L, e); });
-  return n;
+      per, [&](auto PER) { detail::row_simd_impl<D, decltype(PER)::value>(r.idx, r.padded(), xi, xs, L, e); });
 }
 
 inline std::size_t row_length(const NeighborList& nl, std::size_t i) {
@@ -259,13 +269,26 @@ inline double join_lanes(const RowLanes& s) {
 // and total() joins the partials in a fixed tree. The order of every addition is thus fixed by the
 // rows alone (not by the vector width or the thread count), and the additions of a block of
 // entries are independent, so they run as one vector add instead of a chain of dependent ones.
+typedef std::int64_t RowLanesMask __attribute__((vector_size(kRowLanes * sizeof(std::int64_t))));
+
 template <int K>
 struct LaneSums {
   std::array<RowLanes, K> s{};
-  // Add entries [0, np) of F[0..K), np a multiple of kRowLanes; entries not to count must be zero.
-  void add(double* const* F, std::size_t np) {
-    for (std::size_t b = 0; b < np; b += kRowLanes)
-      for (int k = 0; k < K; ++k) s[k] += load_lanes(F[k] + b);
+  // Add entries [0, r.n) of F[0..K) (buffers of r.padded() entries), except those whose source is
+  // `skip` (the particle itself in a fluid-fluid row; -1: none). The padding and the skipped entry
+  // are masked in registers and add +0: zeroing them in memory first would make the vector loads
+  // wait on scalar stores they cannot be forwarded from.
+  void add(double* const* F, const PaddedRow& r, std::int64_t skip = -1) {
+    RowLanesMask lane;
+    for (std::size_t l = 0; l < kRowLanes; ++l) lane[l] = static_cast<std::int64_t>(l);
+    const auto n = static_cast<std::int64_t>(r.n);
+    for (std::size_t b = 0; b < r.padded(); b += kRowLanes) {
+      RowLanesMask id;
+      std::memcpy(&id, r.idx + b, sizeof id);
+      const RowLanesMask keep = (lane + static_cast<std::int64_t>(b) < n) & (id != skip);
+      for (int k = 0; k < K; ++k)
+        s[k] += reinterpret_cast<RowLanes>(reinterpret_cast<RowLanesMask>(load_lanes(F[k] + b)) & keep);
+    }
   }
   double total(int k) const { return join_lanes(s[k]); }
 };
@@ -281,31 +304,26 @@ inline double lane_sum(const double* v, std::size_t n) {
   return join_lanes(s);
 }
 
-// Zero entries [n, padded_row_length(n)) of F[0..K) (the padding row_simd computed).
-template <int K>
-inline void clear_padding(double* const* F, std::size_t n) {
-  for (int k = 0; k < K; ++k)
-    for (std::size_t t = n; t < padded_row_length(n); ++t) F[k][t] = 0.0;
+// Add src[j] over the sources j of a padded row to `sum` (LaneSums' order); buf: r.padded() doubles.
+inline void add_gathered(LaneSums<1>& sum, const PaddedRow& r, const double* src, double* buf) {
+#pragma omp simd
+  for (std::size_t t = 0; t < r.padded(); ++t) buf[t] = src[r.idx[t]];
+  sum.add(&buf, r);
 }
 
-// The sum over row i of W(r_ij) (lane_sum's order), added to s.
+// The sum over row i of W(r_ij) (LaneSums' order), added to s.
 template <int D, class K>
 inline double row_kernel_sum(const Box<D>& box, const NeighborList& nl, std::size_t i, const Vec<D>& xi,
                              const CCols<D>& xs, const K& kern, RowScratch& rs, double s) {
-  const std::size_t n = row_length(nl, i);
-  rs.ensure(n, 1);
+  const PaddedRow r = rs.row_of(nl, i);
+  rs.ensure(r.n, 1);
   double* w = rs.field(0);
-  row_simd(box, nl, i, xi, xs, rs,
-           [&](std::size_t t, std::size_t, double, double, double, double, double r)
-               EDACSPH_INLINE { w[t] = kern.W(r); });
-  return s + lane_sum(w, n);
-}
-
-// The position of `self` in a row of n indices, or n if it is not there.
-inline std::size_t find_in_row(const PIndex* idx, std::size_t n, PIndex self) {
-  for (std::size_t t = 0; t < n; ++t)
-    if (idx[t] == self) return t;
-  return n;
+  row_simd(box, r, xi, xs, [&](std::size_t t, std::size_t, double, double, double, double, double rr) EDACSPH_INLINE {
+    w[t] = kern.W(rr);
+  });
+  LaneSums<1> sum;
+  sum.add(&w, r);
+  return s + sum.total(0);
 }
 
 }  // namespace edacsph
