@@ -36,8 +36,11 @@ struct EdacParams {
   bool wall_pushes_only = false;
 };
 
-template <int D, class K>
-void edac_rates(System<D>& sys, const K& kern, const EdacParams<D>& P) {
+// One form (journal or seed) with or without artificial viscosity, row by row: every entry's terms
+// in one vectorised loop (row_simd), then the sums (LaneSums), as tv_rates does. The equations are
+// those of equations/*.hpp, called per entry.
+template <bool JOURNAL, bool AV, int D, class K>
+void edac_rates_rows(System<D>& sys, const K& kern, const EdacParams<D>& P) {
   using PA = ParticleArray<D>;
   auto& f = sys.fluid();
   const Box<D>& box = sys.box();
@@ -46,7 +49,7 @@ void edac_rates(System<D>& sys, const K& kern, const EdacParams<D>& P) {
   const double* m = f.data("m");
   const double* rho = f.data("rho");
   const double* p = f.data("p");
-  const double* sig = P.journal ? f.data("sigma") : nullptr;
+  const double* sig = JOURNAL ? f.data("sigma") : nullptr;
   const auto au = mcols<D>(f, Names<D>::acc);
   double* ap = f.data("ap");
 
@@ -58,56 +61,89 @@ void edac_rates(System<D>& sys, const K& kern, const EdacParams<D>& P) {
   const double* mw = w.data("m");
   const double* rhow = w.data("rho");
   const double* pw = w.data("p");
-  const double* sigw = (P.journal && walls) ? w.data("sigma") : nullptr;
+  const double* sigw = (JOURNAL && walls) ? w.data("sigma") : nullptr;
   const double c2 = P.c0 * P.c0;
+  const double nu = P.nu, nu_e = P.nu_edac, eta2 = P.eta2, alpha = P.alpha_av, h = P.h, c0 = P.c0;
 
-  for_each_particle(f.size(), [&](std::size_t i) {
+  // Volumes, once per particle rather than once per pair: 1/sigma (journal) or m/rho (seed).
+  const std::size_t nf = f.size(), nw = walls ? w.size() : 0;
+  double* Vf = sys.work(0, nf).data();
+  double* Vw = sys.work(1, nw).data();
+  for_each_particle(nf, [&](std::size_t j) { Vf[j] = JOURNAL ? 1.0 / sig[j] : m[j] / rho[j]; });
+  for_each_particle(nw, [&](std::size_t j) { Vw[j] = JOURNAL ? 1.0 / sigw[j] : mw[j] / rhow[j]; });
+
+  constexpr int kDp = D, kFields = D + 1;
+  const NeighborList& ff = sys.ff();
+  const NeighborList& fw = sys.fw();
+  for_each_particle_rows(nf, [&](std::size_t i, RowScratch& rs) {
+    const PaddedRow rf = rs.row_of(ff, i, 0);
+    const PaddedRow rw = walls ? rs.row_of(fw, i, 1) : PaddedRow{};
+    rs.ensure(std::max(rf.n, rw.n), kFields);
+    std::array<double*, kFields> Fa{};
+    for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
+    double* const* F = Fa.data();
     const Vec<D> xi = load<D>(xf, i);
-    const Vec<D> ui = load<D>(uf, i);
-    const double mi = m[i], rhoi = rho[i], pi = p[i];
-    const double Vi = P.journal ? 1.0 / sig[i] : mi / rhoi;
-    Vec<D> acc = Vec<D>::Zero();
-    double dpdt = 0.0;
+    const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
+    const double mi = m[i], rhoi = rho[i], pi = p[i], Vi = Vf[i];
 
-    // One pair: source mass, density, volume, pressure, velocity (divergence) and viscous velocity.
-    auto pair = [&](const Pair<D>& q, double mj, double rhoj, double Vj, double pi_, double pj, const Vec<D>& uj,
-                    const Vec<D>& uvisc) {
-      const double Fr = kern.F(q.r);  // grad_i W_ij = Fr x_ij
-      const double Fij = Fr * q.r2;   // x_ij . grad_i W_ij
-      const Vec<D> gradW = Fr * q.xij;
+    // One entry: source mass, density, volume, pressure, velocity (divergence) and viscous velocity.
+    auto entry = [&](std::size_t t, double x0, double x1, double x2, double r2, double r, double mj, double rhoj,
+                     double Vj, double pi_, double pj, double uj0, double uj1, double uj2, double uv0, double uv1,
+                     double uv2) EDACSPH_INLINE {
+      const double Fr = kern.F(r);  // grad_i W_ij = Fr x_ij
+      const double Fij = Fr * r2;   // x_ij . grad_i W_ij
+      const double g0 = Fr * x0, g1 = Fr * x1, g2 = Fr * x2;
       double sp, sv, diff;
-      if (P.journal) {
+      if constexpr (JOURNAL) {
         sp = eq::ipa_pressure(mi, Vi, Vj, pi_, rhoi, pj, rhoj);
-        sv = eq::ipa_viscosity(mi, Vi, Vj, rhoi, rhoj, P.nu, Fij, q.r2, P.eta2);
-        diff = eq::edac_diffusion_ipa(mi, Vi, Vj, rhoi, rhoj, P.nu_edac, pi - pj, Fij, q.r2, P.eta2);
+        sv = eq::ipa_viscosity(mi, Vi, Vj, rhoi, rhoj, nu, Fij, r2, eta2);
+        diff = eq::edac_diffusion_ipa(mi, Vi, Vj, rhoi, rhoj, nu_e, pi - pj, Fij, r2, eta2);
       } else {
         sp = eq::monaghan_pressure(mj, pi_, rhoi, pj, rhoj);
-        sv = eq::morris_viscosity(mj, rhoi, rhoj, P.nu, Fij, q.r2, P.eta2);
-        diff = eq::edac_diffusion_seed(mj, rhoj, P.nu_edac, pi - pj, Fij, q.r2, P.eta2);
+        sv = eq::morris_viscosity(mj, rhoi, rhoj, nu, Fij, r2, eta2);
+        diff = eq::edac_diffusion_seed(mj, rhoj, nu_e, pi - pj, Fij, r2, eta2);
       }
-      if (P.alpha_av > 0.0)  // the same c_s on both sides
-        sp += eq::monaghan_av(mj, P.alpha_av, 0.0, P.h, (ui - uj).dot(q.xij), q.r2, P.eta2, P.c0, 0.5 * (rhoi + rhoj));
-      acc += sp * gradW + sv * (ui - uvisc);
-      dpdt += eq::edac_divergence(c2, mj, rhoi, rhoj, (ui - uj).dot(gradW)) + diff;
+      const double du0 = ui0 - uj0, du1 = ui1 - uj1, du2 = ui2 - uj2;
+      if constexpr (AV) {  // the same c_s on both sides
+        const double uxd = D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1;
+        sp += eq::monaghan_av(mj, alpha, 0.0, h, uxd, r2, eta2, c0, 0.5 * (rhoi + rhoj));
+      }
+      F[0][t] = sp * g0 + sv * (ui0 - uv0);
+      F[1][t] = sp * g1 + sv * (ui1 - uv1);
+      if constexpr (D == 3) F[2][t] = sp * g2 + sv * (ui2 - uv2);
+      const double udg = D == 3 ? du0 * g0 + du1 * g1 + du2 * g2 : du0 * g0 + du1 * g1;
+      F[kDp][t] = eq::edac_divergence(c2, mj, rhoi, rhoj, udg) + diff;
+      (void)x2, (void)g2, (void)uv2, (void)du2, (void)h, (void)alpha, (void)c0;
     };
 
-    for_each_pair(box, sys.ff(), i, xi, xf, [&](const Pair<D>& q) {
-      const auto j = static_cast<std::size_t>(q.j);
-      if (j == i) return;  // no self term in any rate
-      const Vec<D> uj = load<D>(uf, j);
-      pair(q, m[j], rho[j], P.journal ? 1.0 / sig[j] : m[j] / rho[j], pi, p[j], uj, uj);
-    });
+    LaneSums<kFields> sums;
+    row_simd(box, rf, xi, xf,
+             [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+               const double uj0 = uf[0][j], uj1 = uf[1][j], uj2 = uf[D - 1][j];
+               entry(t, x0, x1, x2, r2, r, m[j], rho[j], Vf[j], pi, p[j], uj0, uj1, uj2, uj0, uj1, uj2);
+             });
+    sums.add(F, rf, static_cast<std::int64_t>(i));  // no self term in any rate
     if (walls) {
       const double pi_wall = P.wall_pushes_only ? std::max(pi, 0.0) : pi;
-      for_each_pair(box, sys.fw(), i, xi, xw, [&](const Pair<D>& q) {
-        const auto j = static_cast<std::size_t>(q.j);
-        pair(q, mw[j], rhow[j], P.journal ? 1.0 / sigw[j] : mw[j] / rhow[j], pi_wall, pw[j], load<D>(uw, j),
-             load<D>(ugw, j));
-      });
+      row_simd(box, rw, xi, xw,
+               [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+                 entry(t, x0, x1, x2, r2, r, mw[j], rhow[j], Vw[j], pi_wall, pw[j], uw[0][j], uw[1][j], uw[D - 1][j],
+                       ugw[0][j], ugw[1][j], ugw[D - 1][j]);
+               });
+      sums.add(F, rw);
     }
-    store<D>(au, i, acc + P.g);
-    ap[i] = dpdt;
+    for (int a = 0; a < D; ++a) au[a][i] = sums.total(a) + P.g[a];
+    ap[i] = sums.total(kDp);
   });
+}
+
+template <int D, class K>
+void edac_rates(System<D>& sys, const K& kern, const EdacParams<D>& P) {
+  const bool av = P.alpha_av > 0.0;
+  if (P.journal)
+    av ? edac_rates_rows<true, true>(sys, kern, P) : edac_rates_rows<true, false>(sys, kern, P);
+  else
+    av ? edac_rates_rows<false, true>(sys, kern, P) : edac_rates_rows<false, false>(sys, kern, P);
 }
 
 }  // namespace edacsph
