@@ -37,8 +37,7 @@ struct EdacParams {
 };
 
 // One form (journal or seed) with or without artificial viscosity, row by row: every entry's terms
-// in one vectorised loop (row_simd), then the sums (LaneSums), as tv_rates does. The equations are
-// those of equations/*.hpp, called per entry.
+// in one vectorised loop (row_simd), then the sums (LaneSums), as tv_rates does.
 template <bool JOURNAL, bool AV, int D, class K>
 void edac_rates_rows(System<D>& sys, const K& kern, const EdacParams<D>& P) {
   using PA = ParticleArray<D>;
@@ -65,13 +64,36 @@ void edac_rates_rows(System<D>& sys, const K& kern, const EdacParams<D>& P) {
   const double c2 = P.c0 * P.c0;
   const double nu = P.nu, nu_e = P.nu_edac, eta2 = P.eta2, alpha = P.alpha_av, h = P.h, c0 = P.c0;
 
-  // Volumes, once per particle rather than once per pair: 1/sigma (journal) or m/rho (seed).
+  // Per-source factors, once per particle rather than once per pair: V_j^2 (journal: V = 1/sigma),
+  // m_j/rho_j, 1/rho_j and p_j/rho_j^2 (seed), for the fluid and the walls.
   const std::size_t nf = f.size(), nw = walls ? w.size() : 0;
-  double* Vf = sys.work(0, nf).data();
-  double* Vw = sys.work(1, nw).data();
-  for_each_particle(nf, [&](std::size_t j) { Vf[j] = JOURNAL ? 1.0 / sig[j] : m[j] / rho[j]; });
-  for_each_particle(nw, [&](std::size_t j) { Vw[j] = JOURNAL ? 1.0 / sigw[j] : mw[j] / rhow[j]; });
+  double* V2f = sys.work(0, nf).data();
+  double* mrf = sys.work(1, nf).data();
+  double* irf = sys.work(2, nf).data();
+  double* prf = sys.work(3, nf).data();
+  double* V2w = sys.work(4, nw).data();
+  double* mrw = sys.work(5, nw).data();
+  double* irw = sys.work(6, nw).data();
+  double* prw = sys.work(7, nw).data();
+  auto factors = [&](std::size_t n, const double* sg, const double* mm, const double* rr, const double* pp, double* V2,
+                     double* mr, double* ir, double* pr) {
+    for_each_particle(n, [&](std::size_t j) {
+      if constexpr (JOURNAL) {
+        const double V = 1.0 / sg[j];
+        V2[j] = V * V;
+      }
+      ir[j] = 1.0 / rr[j];
+      mr[j] = mm[j] * ir[j];
+      pr[j] = pp[j] * ir[j] * ir[j];
+    });
+  };
+  factors(nf, sig, m, rho, p, V2f, mrf, irf, prf);
+  if (walls) factors(nw, sigw, mw, rhow, pw, V2w, mrw, irw, prw);
 
+  // The equations are those of equations/*.hpp (tests/unit/test_rates.py checks them against a
+  // direct NumPy evaluation of the formulas), with the divisions of each pair replaced by the
+  // per-particle factors above and two reciprocals, 1/(rho_i + rho_j) and 1/(r^2 + eta2): called
+  // as written, the journal form makes nine divisions a pair and the loop waits on the divider.
   constexpr int kDp = D, kFields = D + 1;
   const NeighborList& ff = sys.ff();
   const NeighborList& fw = sys.fw();
@@ -84,51 +106,64 @@ void edac_rates_rows(System<D>& sys, const K& kern, const EdacParams<D>& P) {
     double* const* F = Fa.data();
     const Vec<D> xi = load<D>(xf, i);
     const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
-    const double mi = m[i], rhoi = rho[i], pi = p[i], Vi = Vf[i];
+    const double rhoi = rho[i], pi = p[i], inv_mi = 1.0 / m[i], inv_rhoi = irf[i];
+    const double Vi2 = JOURNAL ? V2f[i] : 0.0;
+    const double kvisc = 2.0 * nu * rhoi, kdiff = 2.0 * nu_e * rhoi, kdiv = rhoi * c2;
 
-    // One entry: source mass, density, volume, pressure, velocity (divergence) and viscous velocity.
+    // One entry: source mass, density and its factors, pressure, velocity (divergence) and viscous
+    // velocity; pr_ = p_i/rho_i^2 or its wall variant (seed).
     auto entry = [&](std::size_t t, double x0, double x1, double x2, double r2, double r, double mj, double rhoj,
-                     double Vj, double pi_, double pj, double uj0, double uj1, double uj2, double uv0, double uv1,
-                     double uv2) EDACSPH_INLINE {
+                     double V2j, double mrj, double irj, double prj, double pi_, double pri_, double pj, double uj0,
+                     double uj1, double uj2, double uv0, double uv1, double uv2) EDACSPH_INLINE {
       const double Fr = kern.F(r);  // grad_i W_ij = Fr x_ij
       const double Fij = Fr * r2;   // x_ij . grad_i W_ij
       const double g0 = Fr * x0, g1 = Fr * x1, g2 = Fr * x2;
-      double sp, sv, diff;
+      const double ir2 = 1.0 / (r2 + eta2);
+      double sp, sv, diff, irs = 0.0;
+      if constexpr (JOURNAL || AV) irs = 1.0 / (rhoi + rhoj);
       if constexpr (JOURNAL) {
-        sp = eq::ipa_pressure(mi, Vi, Vj, pi_, rhoi, pj, rhoj);
-        sv = eq::ipa_viscosity(mi, Vi, Vj, rhoi, rhoj, nu, Fij, r2, eta2);
-        diff = eq::edac_diffusion_ipa(mi, Vi, Vj, rhoi, rhoj, nu_e, pi - pj, Fij, r2, eta2);
+        const double Xm = (Vi2 + V2j) * inv_mi;
+        const double rr = rhoj * irs;  // rho_j/(rho_i + rho_j)
+        sp = -Xm * ((rhoj * pi_ + rhoi * pj) * irs);
+        sv = Xm * (kvisc * rr) * Fij * ir2;
+        diff = Xm * (kdiff * rr) * (pi - pj) * Fij * ir2;
       } else {
-        sp = eq::monaghan_pressure(mj, pi_, rhoi, pj, rhoj);
-        sv = eq::morris_viscosity(mj, rhoi, rhoj, nu, Fij, r2, eta2);
-        diff = eq::edac_diffusion_seed(mj, rhoj, nu_e, pi - pj, Fij, r2, eta2);
+        sp = -mj * (pri_ + prj);
+        sv = mj * nu * (rhoi + rhoj) * (inv_rhoi * irj) * Fij * ir2;
+        diff = 2.0 * mrj * nu_e * (pi - pj) * Fij * ir2;
       }
       const double du0 = ui0 - uj0, du1 = ui1 - uj1, du2 = ui2 - uj2;
-      if constexpr (AV) {  // the same c_s on both sides
+      if constexpr (AV) {  // Monaghan's, the same c_s on both sides, rho_bar = (rho_i + rho_j)/2
         const double uxd = D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1;
-        sp += eq::monaghan_av(mj, alpha, 0.0, h, uxd, r2, eta2, c0, 0.5 * (rhoi + rhoj));
+        const double mu = h * uxd * ir2;
+        const double av = mj * alpha * c0 * mu * (2.0 * irs);
+        sp += uxd < 0.0 ? av : 0.0;
       }
       F[0][t] = sp * g0 + sv * (ui0 - uv0);
       F[1][t] = sp * g1 + sv * (ui1 - uv1);
       if constexpr (D == 3) F[2][t] = sp * g2 + sv * (ui2 - uv2);
       const double udg = D == 3 ? du0 * g0 + du1 * g1 + du2 * g2 : du0 * g0 + du1 * g1;
-      F[kDp][t] = eq::edac_divergence(c2, mj, rhoi, rhoj, udg) + diff;
-      (void)x2, (void)g2, (void)uv2, (void)du2, (void)h, (void)alpha, (void)c0;
+      F[kDp][t] = kdiv * mrj * udg + diff;
+      (void)x2, (void)g2, (void)uv2, (void)du2, (void)h, (void)alpha, (void)c0, (void)irs, (void)mj, (void)irj,
+          (void)prj, (void)pri_, (void)V2j, (void)kvisc, (void)kdiff, (void)inv_rhoi, (void)inv_mi;
     };
 
     LaneSums<kFields> sums;
+    const double pri = pi * inv_rhoi * inv_rhoi;
     row_simd(box, rf, xi, xf,
              [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
                const double uj0 = uf[0][j], uj1 = uf[1][j], uj2 = uf[D - 1][j];
-               entry(t, x0, x1, x2, r2, r, m[j], rho[j], Vf[j], pi, p[j], uj0, uj1, uj2, uj0, uj1, uj2);
+               entry(t, x0, x1, x2, r2, r, m[j], rho[j], V2f[j], mrf[j], irf[j], prf[j], pi, pri, p[j], uj0, uj1, uj2,
+                     uj0, uj1, uj2);
              });
     sums.add(F, rf, static_cast<std::int64_t>(i));  // no self term in any rate
     if (walls) {
       const double pi_wall = P.wall_pushes_only ? std::max(pi, 0.0) : pi;
+      const double pri_wall = pi_wall * inv_rhoi * inv_rhoi;
       row_simd(box, rw, xi, xw,
                [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
-                 entry(t, x0, x1, x2, r2, r, mw[j], rhow[j], Vw[j], pi_wall, pw[j], uw[0][j], uw[1][j], uw[D - 1][j],
-                       ugw[0][j], ugw[1][j], ugw[D - 1][j]);
+                 entry(t, x0, x1, x2, r2, r, mw[j], rhow[j], V2w[j], mrw[j], irw[j], prw[j], pi_wall, pri_wall, pw[j],
+                       uw[0][j], uw[1][j], uw[D - 1][j], ugw[0][j], ugw[1][j], ugw[D - 1][j]);
                });
       sums.add(F, rw);
     }
