@@ -240,10 +240,6 @@ inline void row_simd(const Box<D>& box, const PaddedRow& r, const Vec<D>& xi, co
       per, [&](auto PER) { detail::row_simd_impl<D, decltype(PER)::value>(r.idx, r.padded(), xi, xs, L, e); });
 }
 
-inline std::size_t row_length(const NeighborList& nl, std::size_t i) {
-  return static_cast<std::size_t>(nl.offsets[i + 1] - nl.offsets[i]);
-}
-
 // kRowLanes partial sums as a GNU vector (GCC and Clang): elementwise arithmetic, one vector add
 // where the target has one.
 typedef double RowLanes __attribute__((vector_size(kRowLanes * sizeof(double))));
