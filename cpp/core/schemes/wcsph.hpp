@@ -72,12 +72,16 @@ void wcsph_state(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
   });
 }
 
-template <int D, class K>
-void wcsph_rates(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
+// The rates row by row, as tv_rates and edac_rates: every entry's terms in one vectorised loop
+// (row_simd), then the sums (LaneSums). The equations are those of equations/*.hpp
+// (tests/unit/test_wcsph.py checks them against a direct NumPy evaluation with every option on),
+// with the divisions of each pair replaced by per-particle factors (p_j/rho_j^2, m_j/rho_j,
+// 1/rho_j, Monaghan's R_j) and two reciprocals, 1/(rho_i + rho_j) and 1/(r^2 + eta2). The options
+// that need the kernel value (tensile correction, XSPH) are chosen at compile time; the others
+// enter as factors that are zero when off (a zero term adds +0 to a sum).
+template <bool TENSILE, bool XSPH, int D, class K>
+void wcsph_rates_rows(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
   using PA = ParticleArray<D>;
-  if (P.tensile && !(P.dx > 0.0)) throw InputError("wcsph: the tensile correction needs dx > 0");
-  wcsph_state(sys, kern, P);
-
   auto& f = sys.fluid();
   const Box<D>& box = sys.box();
   const auto xf = f.cpositions();
@@ -88,8 +92,7 @@ void wcsph_rates(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
   const double* cs = f.data("cs");
   const auto au = mcols<D>(f, Names<D>::acc);
   double* arho = f.data("arho");
-  const bool xsph = P.xsph != 0.0;
-  const auto dxs = xsph ? mcols<D>(f, WcsphNames<D>::xsph) : au;
+  const auto dxs = XSPH ? mcols<D>(f, WcsphNames<D>::xsph) : au;
 
   const bool walls = sys.has_wall();
   const PA& w = walls ? sys.wall() : f;
@@ -101,53 +104,116 @@ void wcsph_rates(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
   const double* pw = w.data("p");
   const double* csw = w.data("cs");
 
-  const bool viscous = P.nu > 0.0;
-  const double dhc = P.delta * P.h * P.c0;
-  const double inv_wdx = P.tensile ? 1.0 / kern.W(P.dx) : 0.0;
+  const double nu = P.nu, dhc2 = 2.0 * P.delta * P.h * P.c0, eta2 = P.eta2, h = P.h, alpha = P.alpha, beta = P.beta;
+  const double inv_wdx = TENSILE ? 1.0 / kern.W(P.dx) : 0.0, eps = P.xsph;
 
-  for_each_particle(f.size(), [&](std::size_t i) {
+  // Per-source factors: p_j/rho_j^2, m_j/rho_j, 1/rho_j and R_j, for the fluid and the walls.
+  const std::size_t nf = f.size(), nw = walls ? w.size() : 0;
+  double* prf = sys.work(0, nf).data();
+  double* mrf = sys.work(1, nf).data();
+  double* irf = sys.work(2, nf).data();
+  double* Rf = sys.work(3, nf).data();
+  double* prw = sys.work(4, nw).data();
+  double* mrw = sys.work(5, nw).data();
+  double* irw = sys.work(6, nw).data();
+  double* Rw = sys.work(7, nw).data();
+  auto factors = [&](std::size_t n, const double* mm, const double* rr, const double* pp, double* pr, double* mr,
+                     double* ir, double* R) {
+    for_each_particle(n, [&](std::size_t j) {
+      ir[j] = 1.0 / rr[j];
+      pr[j] = pp[j] * ir[j] * ir[j];
+      mr[j] = mm[j] * ir[j];
+      if constexpr (TENSILE) R[j] = eq::tensile_R(pp[j], rr[j]);
+    });
+  };
+  factors(nf, m, rho, p, prf, mrf, irf, Rf);
+  if (walls) factors(nw, mw, rhow, pw, prw, mrw, irw, Rw);
+
+  constexpr int kRho = D, kX = D + 1, kFields = XSPH ? 2 * D + 1 : D + 1;
+  const NeighborList& ff = sys.ff();
+  const NeighborList& fw = sys.fw();
+  for_each_particle_rows(nf, [&](std::size_t i, RowScratch& rs) {
+    const PaddedRow rf = rs.row_of(ff, i, 0);
+    const PaddedRow rw = walls ? rs.row_of(fw, i, 1) : PaddedRow{};
+    rs.ensure(std::max(rf.n, rw.n), kFields);
+    std::array<double*, kFields> Fa{};
+    for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
+    double* const* F = Fa.data();
     const Vec<D> xi = load<D>(xf, i);
-    const Vec<D> ui = load<D>(uf, i);
-    const double rhoi = rho[i], pi = p[i], ci = cs[i];
-    const double Ri = P.tensile ? eq::tensile_R(pi, rhoi) : 0.0;
-    Vec<D> acc = Vec<D>::Zero();
-    Vec<D> du = Vec<D>::Zero();
-    double drho = 0.0;
+    const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
+    const double rhoi = rho[i], ci = cs[i], pri = prf[i], inv_rhoi = irf[i], Ri = Rf[i];
 
-    // One pair: source mass, density, pressure, sound speed, velocity and viscous (ghost) velocity.
-    auto pair = [&](const Pair<D>& q, double mj, double rhoj, double pj, double cj, const Vec<D>& uj,
-                    const Vec<D>& uvisc) {
-      const double Fr = kern.F(q.r);  // grad_i W_ij = Fr x_ij
-      const double Fij = Fr * q.r2;   // x_ij . grad_i W_ij
-      const Vec<D> gradW = Fr * q.xij;
-      const Vec<D> uij = ui - uj;
-      drho += eq::continuity(mj, uij.dot(gradW));
-      if (dhc != 0.0) drho += eq::density_diffusion(dhc, mj / rhoj, rhoi - rhoj, Fij, q.r2, P.eta2);
-      double s = eq::monaghan_pressure(mj, pi, rhoi, pj, rhoj);
-      s +=
-          eq::monaghan_av(mj, P.alpha, P.beta, P.h, uij.dot(q.xij), q.r2, P.eta2, 0.5 * (ci + cj), 0.5 * (rhoi + rhoj));
-      if (P.tensile) s += eq::tensile_correction(mj, Ri, eq::tensile_R(pj, rhoj), kern.W(q.r) * inv_wdx);
-      acc += s * gradW;
-      if (viscous) acc += eq::morris_viscosity(mj, rhoi, rhoj, P.nu, Fij, q.r2, P.eta2) * (ui - uvisc);
+    // One entry: source mass, density and its factors, sound speed, velocity (continuity, XSPH)
+    // and viscous velocity. Returns 2/(rho_i + rho_j) for the XSPH term.
+    auto entry = [&](std::size_t t, double x0, double x1, double x2, double r2, double r, double mj, double rhoj,
+                     double prj, double mrj, double irj, double Rj, double cj, double uj0, double uj1, double uj2,
+                     double uv0, double uv1, double uv2) EDACSPH_INLINE {
+      const double Fr = kern.F(r);  // grad_i W_ij = Fr x_ij
+      const double Fij = Fr * r2;   // x_ij . grad_i W_ij
+      const double g0 = Fr * x0, g1 = Fr * x1, g2 = Fr * x2;
+      const double ir2 = 1.0 / (r2 + eta2);
+      const double irs2 = 2.0 / (rhoi + rhoj);  // 1/rho_bar
+      const double du0 = ui0 - uj0, du1 = ui1 - uj1, du2 = ui2 - uj2;
+      const double udg = D == 3 ? du0 * g0 + du1 * g1 + du2 * g2 : du0 * g0 + du1 * g1;
+      F[kRho][t] = mj * udg + dhc2 * (rhoi - rhoj) * Fij * ir2 * mrj;  // continuity + density diffusion
+      double s = -mj * (pri + prj);                                    // Monaghan's pressure gradient
+      const double uxd = D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1;
+      const double mu = h * uxd * ir2;  // Monaghan's artificial viscosity, approaching pairs only
+      const double av = -mj * (-alpha * (0.5 * (ci + cj)) * mu + beta * mu * mu) * irs2;
+      s += uxd < 0.0 ? av : 0.0;
+      if constexpr (TENSILE) {
+        const double fw_ = kern.W(r) * inv_wdx, f2 = fw_ * fw_;
+        s += -mj * (Ri + Rj) * f2 * f2;
+      }
+      const double sv = mj * nu * (rhoi + rhoj) * (inv_rhoi * irj) * Fij * ir2;  // Morris (0 when nu = 0)
+      F[0][t] = s * g0 + sv * (ui0 - uv0);
+      F[1][t] = s * g1 + sv * (ui1 - uv1);
+      if constexpr (D == 3) F[2][t] = s * g2 + sv * (ui2 - uv2);
+      (void)x2, (void)g2, (void)uv2, (void)du2, (void)Rj, (void)Ri, (void)inv_wdx;
+      return irs2;
     };
 
-    for_each_pair(box, sys.ff(), i, xi, xf, [&](const Pair<D>& q) {
-      const auto j = static_cast<std::size_t>(q.j);
-      if (j == i) return;  // no self term in any rate
-      const Vec<D> uj = load<D>(uf, j);
-      pair(q, m[j], rho[j], p[j], cs[j], uj, uj);
-      if (xsph) du += eq::xsph_factor(P.xsph, m[j], kern.W(q.r), 0.5 * (rhoi + rho[j])) * (ui - uj);
-    });
+    LaneSums<kFields> sums;
+    row_simd(box, rf, xi, xf,
+             [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+               const double uj0 = uf[0][j], uj1 = uf[1][j], uj2 = uf[D - 1][j];
+               const double irs2 = entry(t, x0, x1, x2, r2, r, m[j], rho[j], prf[j], mrf[j], irf[j], Rf[j], cs[j], uj0,
+                                         uj1, uj2, uj0, uj1, uj2);
+               if constexpr (XSPH) {
+                 const double c = -eps * m[j] * kern.W(r) * irs2;
+                 F[kX][t] = c * (ui0 - uj0);
+                 F[kX + 1][t] = c * (ui1 - uj1);
+                 if constexpr (D == 3) F[kX + 2][t] = c * (ui2 - uj2);
+               }
+               (void)irs2;
+             });
+    sums.add(F, rf, static_cast<std::int64_t>(i));  // no self term in any rate
     if (walls) {
-      for_each_pair(box, sys.fw(), i, xi, xw, [&](const Pair<D>& q) {
-        const auto j = static_cast<std::size_t>(q.j);
-        pair(q, mw[j], rhow[j], pw[j], csw[j], load<D>(uw, j), load<D>(ugw, j));
-      });
+      row_simd(box, rw, xi, xw,
+               [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+                 entry(t, x0, x1, x2, r2, r, mw[j], rhow[j], prw[j], mrw[j], irw[j], Rw[j], csw[j], uw[0][j], uw[1][j],
+                       uw[D - 1][j], ugw[0][j], ugw[1][j], ugw[D - 1][j]);
+                 if constexpr (XSPH)  // XSPH smooths over fluid neighbours only
+                   for (int a = 0; a < D; ++a) F[kX + a][t] = 0.0;
+               });
+      sums.add(F, rw);
     }
-    store<D>(au, i, acc + P.g);
-    arho[i] = drho;
-    if (xsph) store<D>(dxs, i, du);
+    for (int a = 0; a < D; ++a) au[a][i] = sums.total(a) + P.g[a];
+    arho[i] = sums.total(kRho);
+    if constexpr (XSPH)
+      for (int a = 0; a < D; ++a) dxs[a][i] = sums.total(kX + a);
   });
+}
+
+template <int D, class K>
+void wcsph_rates(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
+  if (P.tensile && !(P.dx > 0.0)) throw InputError("wcsph: the tensile correction needs dx > 0");
+  wcsph_state(sys, kern, P);
+  const bool xsph = P.xsph != 0.0;
+  if (P.tensile)
+    xsph ? wcsph_rates_rows<true, true>(sys, kern, P) : wcsph_rates_rows<true, false>(sys, kern, P);
+  else
+    xsph ? wcsph_rates_rows<false, true>(sys, kern, P) : wcsph_rates_rows<false, false>(sys, kern, P);
 }
 
 // Move the fluid by s times its XSPH correction (x += s du), then wrap periodic axes. Used after
