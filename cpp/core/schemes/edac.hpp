@@ -18,6 +18,7 @@
 #include "../equations/momentum.hpp"
 #include "../equations/viscosity.hpp"
 #include "../sph/system.hpp"
+#include "source_factors.hpp"
 
 namespace edacsph {
 
@@ -64,31 +65,24 @@ void edac_rates_rows(System<D>& sys, const K& kern, const EdacParams<D>& P) {
   const double c2 = P.c0 * P.c0;
   const double nu = P.nu, nu_e = P.nu_edac, eta2 = P.eta2, alpha = P.alpha_av, h = P.h, c0 = P.c0;
 
-  // Per-source factors, once per particle rather than once per pair: V_j^2 (journal: V = 1/sigma),
-  // m_j/rho_j, 1/rho_j and p_j/rho_j^2 (seed), for the fluid and the walls.
+  // Per-source factors (source_factors.hpp), the scheme's own being V_j^2 (journal: V = 1/sigma),
+  // for the fluid and the walls.
   const std::size_t nf = f.size(), nw = walls ? w.size() : 0;
-  double* V2f = sys.work(0, nf).data();
-  double* mrf = sys.work(1, nf).data();
-  double* irf = sys.work(2, nf).data();
-  double* prf = sys.work(3, nf).data();
-  double* V2w = sys.work(4, nw).data();
-  double* mrw = sys.work(5, nw).data();
-  double* irw = sys.work(6, nw).data();
-  double* prw = sys.work(7, nw).data();
-  auto factors = [&](std::size_t n, const double* sg, const double* mm, const double* rr, const double* pp, double* V2,
-                     double* mr, double* ir, double* pr) {
-    for_each_particle(n, [&](std::size_t j) {
+  auto volume2 = [](const double* sg) {
+    return [sg](std::size_t j) {
       if constexpr (JOURNAL) {
         const double V = 1.0 / sg[j];
-        V2[j] = V * V;
+        return V * V;
+      } else {
+        (void)sg, (void)j;
+        return 0.0;
       }
-      ir[j] = 1.0 / rr[j];
-      mr[j] = mm[j] * ir[j];
-      pr[j] = pp[j] * ir[j] * ir[j];
-    });
+    };
   };
-  factors(nf, sig, m, rho, p, V2f, mrf, irf, prf);
-  if (walls) factors(nw, sigw, mw, rhow, pw, V2w, mrw, irw, prw);
+  const SourceFactors sf = source_factors(sys, 0, f, nf, volume2(sig));
+  const SourceFactors sw = source_factors(sys, 4, w, nw, volume2(sigw));
+  const double *irf = sf.inv_rho, *mrf = sf.m_rho, *prf = sf.p_rho2, *V2f = sf.x;
+  const double *irw = sw.inv_rho, *mrw = sw.m_rho, *prw = sw.p_rho2, *V2w = sw.x;
 
   // The equations are those of equations/*.hpp (tests/unit/test_rates.py checks them against a
   // direct NumPy evaluation of the formulas), with the divisions of each pair replaced by the
@@ -98,12 +92,9 @@ void edac_rates_rows(System<D>& sys, const K& kern, const EdacParams<D>& P) {
   const NeighborList& ff = sys.ff();
   const NeighborList& fw = sys.fw();
   for_each_particle_rows(nf, [&](std::size_t i, RowScratch& rs) {
-    const PaddedRow rf = rs.row_of(ff, i, 0);
-    const PaddedRow rw = walls ? rs.row_of(fw, i, 1) : PaddedRow{};
-    rs.ensure(std::max(rf.n, rw.n), kFields);
-    std::array<double*, kFields> Fa{};
-    for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
-    double* const* F = Fa.data();
+    const auto nbr = fluid_wall_rows<kFields>(rs, ff, fw, walls, i);
+    const PaddedRow &rf = nbr.fluid, &rw = nbr.wall;
+    double* const* F = nbr.F();
     const Vec<D> xi = load<D>(xf, i);
     const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
     const double rhoi = rho[i], pi = p[i], inv_mi = 1.0 / m[i], inv_rhoi = irf[i];

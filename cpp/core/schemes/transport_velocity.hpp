@@ -46,10 +46,8 @@ void average_pressure(System<D>& sys) {
   const bool walls = sys.has_wall();
   const double* pw = walls ? sys.wall().data("p") : p;
   for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
-    const PaddedRow rf = rs.row_of(sys.ff(), i, 0);
-    const PaddedRow rw = walls ? rs.row_of(sys.fw(), i, 1) : PaddedRow{};
-    rs.ensure(std::max(rf.n, rw.n), 1);
-    pavg[i] = average_pressure_of(rf, rw, p, pw, rs.field(0));
+    const auto nbr = fluid_wall_rows<1>(rs, sys.ff(), sys.fw(), walls, i);
+    pavg[i] = average_pressure_of(nbr.fluid, nbr.wall, p, pw, nbr.fields[0]);
   });
 }
 
@@ -135,12 +133,9 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
         const Vec<D> xi = load<D>(xf, i);
         const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
         const double rhoi = rho[i], pi = p[i], Vi = 1.0 / sig[i];
-        const PaddedRow rf = rs.row_of(ff, i, 0);
-        const PaddedRow rw = walls ? rs.row_of(fw, i, 1) : PaddedRow{};
-        rs.ensure(std::max(rf.n, rw.n), kFields);
-        std::array<double*, kFields> Fa{};
-        for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
-        double* const* F = Fa.data();
+        const auto nbr = fluid_wall_rows<kFields>(rs, ff, fw, walls, i);
+        const PaddedRow &rf = nbr.fluid, &rw = nbr.wall;
+        double* const* F = nbr.F();
         // The neighbour average of p (Ramachandran & Puri's p_avg) over this row, here rather than in
         // a pass of its own: the row's indices and p_j are then read from cache for the terms below
         // (F[kDp] serves as its buffer until the terms overwrite it).

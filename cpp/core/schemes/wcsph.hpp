@@ -26,6 +26,7 @@
 #include "../equations/viscosity.hpp"
 #include "../equations/xsph.hpp"
 #include "../sph/system.hpp"
+#include "source_factors.hpp"
 
 namespace edacsph {
 
@@ -107,38 +108,24 @@ void wcsph_rates_rows(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
   const double nu = P.nu, dhc2 = 2.0 * P.delta * P.h * P.c0, eta2 = P.eta2, h = P.h, alpha = P.alpha, beta = P.beta;
   const double inv_wdx = TENSILE ? 1.0 / kern.W(P.dx) : 0.0, eps = P.xsph;
 
-  // Per-source factors: p_j/rho_j^2, m_j/rho_j, 1/rho_j and R_j, for the fluid and the walls.
+  // Per-source factors (source_factors.hpp), the scheme's own being Monaghan's R_j (tensile), for
+  // the fluid and the walls.
   const std::size_t nf = f.size(), nw = walls ? w.size() : 0;
-  double* prf = sys.work(0, nf).data();
-  double* mrf = sys.work(1, nf).data();
-  double* irf = sys.work(2, nf).data();
-  double* Rf = sys.work(3, nf).data();
-  double* prw = sys.work(4, nw).data();
-  double* mrw = sys.work(5, nw).data();
-  double* irw = sys.work(6, nw).data();
-  double* Rw = sys.work(7, nw).data();
-  auto factors = [&](std::size_t n, const double* mm, const double* rr, const double* pp, double* pr, double* mr,
-                     double* ir, double* R) {
-    for_each_particle(n, [&](std::size_t j) {
-      ir[j] = 1.0 / rr[j];
-      pr[j] = pp[j] * ir[j] * ir[j];
-      mr[j] = mm[j] * ir[j];
-      if constexpr (TENSILE) R[j] = eq::tensile_R(pp[j], rr[j]);
-    });
+  auto tensile_R = [](const double* pp, const double* rr) {
+    return [pp, rr](std::size_t j) { return TENSILE ? eq::tensile_R(pp[j], rr[j]) : 0.0; };
   };
-  factors(nf, m, rho, p, prf, mrf, irf, Rf);
-  if (walls) factors(nw, mw, rhow, pw, prw, mrw, irw, Rw);
+  const SourceFactors sf = source_factors(sys, 0, f, nf, tensile_R(p, rho));
+  const SourceFactors sw = source_factors(sys, 4, w, nw, tensile_R(pw, rhow));
+  const double *irf = sf.inv_rho, *mrf = sf.m_rho, *prf = sf.p_rho2, *Rf = sf.x;
+  const double *irw = sw.inv_rho, *mrw = sw.m_rho, *prw = sw.p_rho2, *Rw = sw.x;
 
   constexpr int kRho = D, kX = D + 1, kFields = XSPH ? 2 * D + 1 : D + 1;
   const NeighborList& ff = sys.ff();
   const NeighborList& fw = sys.fw();
   for_each_particle_rows(nf, [&](std::size_t i, RowScratch& rs) {
-    const PaddedRow rf = rs.row_of(ff, i, 0);
-    const PaddedRow rw = walls ? rs.row_of(fw, i, 1) : PaddedRow{};
-    rs.ensure(std::max(rf.n, rw.n), kFields);
-    std::array<double*, kFields> Fa{};
-    for (int k = 0; k < kFields; ++k) Fa[k] = rs.field(k);
-    double* const* F = Fa.data();
+    const auto nbr = fluid_wall_rows<kFields>(rs, ff, fw, walls, i);
+    const PaddedRow &rf = nbr.fluid, &rw = nbr.wall;
+    double* const* F = nbr.F();
     const Vec<D> xi = load<D>(xf, i);
     const double ui0 = uf[0][i], ui1 = uf[1][i], ui2 = uf[D - 1][i];
     const double rhoi = rho[i], ci = cs[i], pri = prf[i], inv_rhoi = irf[i], Ri = Rf[i];

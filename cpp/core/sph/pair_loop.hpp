@@ -141,6 +141,26 @@ struct RowScratch {
   }
 };
 
+// A destination's fluid and wall rows (slots 0 and 1 of rs; no wall row without walls) and K
+// buffer fields with room for either, as every rate stage takes them.
+template <int K>
+struct FluidWallRows {
+  PaddedRow fluid, wall;
+  std::array<double*, K> fields{};
+  double* const* F() const { return fields.data(); }
+};
+
+template <int K>
+inline FluidWallRows<K> fluid_wall_rows(RowScratch& rs, const NeighborList& ff, const NeighborList& fw, bool walls,
+                                        std::size_t i) {
+  FluidWallRows<K> r;
+  r.fluid = rs.row_of(ff, i, 0);
+  if (walls) r.wall = rs.row_of(fw, i, 1);
+  rs.ensure(std::max(r.fluid.n, r.wall.n), K);
+  for (int k = 0; k < K; ++k) r.fields[static_cast<std::size_t>(k)] = rs.field(k);
+  return r;
+}
+
 // Returned by a call that is not inlined, so that a loop fetches its thread's scratch once.
 #if defined(__GNUC__)
 __attribute__((noinline))
