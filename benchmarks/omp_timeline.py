@@ -8,7 +8,7 @@ region's end and the other way round, and the time between regions, when only th
 runs (Python, the bindings, serial C++), with the largest of those gaps. Each probe hit costs a
 few microseconds, which fall mostly into the gaps: read them as upper bounds.
 
-    sudo python benchmarks/omp_timeline.py [--nx 100] [--steps 600] [--threads 2]
+    sudo python benchmarks/omp_timeline.py [--nx 100] [--steps 600] [--threads 2|1]
 """
 
 from __future__ import annotations
@@ -120,9 +120,9 @@ def events(data: str) -> dict[tuple[int, str, int], list[float]]:
 
 def analyse(ev: dict, names: list[str]) -> None:
     tids = sorted({k[0] for k in ev})
-    if len(tids) != 2:
-        raise SystemExit(f"expected 2 threads in the trace, found {len(tids)}")
-    main, other = tids
+    if len(tids) not in (1, 2):
+        raise SystemExit(f"expected 1 or 2 threads in the trace, found {len(tids)}")
+    main, other = tids[0], tids[-1]  # one thread: it is both, and nobody waits
     inst = []  # (main entry, main return, other entry, other return, function)
     for (tid, kind, fn), _ in list(ev.items()):
         if tid != main or kind != "f":
@@ -180,7 +180,7 @@ def main() -> None:
     )
     ap.add_argument("--nx", type=int, default=100)
     ap.add_argument("--steps", type=int, default=600)
-    ap.add_argument("--threads", type=int, default=2, choices=[2])
+    ap.add_argument("--threads", type=int, default=2, choices=[1, 2])
     args = ap.parse_args()
     if os.geteuid() != 0:
         raise SystemExit("omp_timeline.py sets uprobes: run it as root")

@@ -9,12 +9,15 @@
 
 namespace edacsph::eq {
 
-// Returns the scalar s with contribution s * grad_i W_ij, i.e. -m_j Pi_ij.
-inline double monaghan_av(double mj, double alpha, double beta, double h, double uij_dot_xij, double r2, double eta2,
-                          double cbar, double rhobar) {
-  if (uij_dot_xij >= 0.0) return 0.0;
-  const double mu = h * uij_dot_xij / (r2 + eta2);
-  return -mj * (-alpha * cbar * mu + beta * mu * mu) / rhobar;
+// mu_ij, from h, u_ij . x_ij and ir2 = 1/(r^2 + eta2).
+inline double monaghan_av_mu(double h, double uij_dot_xij, double ir2) { return h * uij_dot_xij * ir2; }
+
+// The scalar s of the contribution s * grad_i W_ij, -m_j Pi_ij, with inv_rhobar = 2/(rho_i + rho_j).
+// The pair's own test: zero unless it approaches (u_ij . x_ij < 0).
+inline double monaghan_av(double mj, double alpha, double beta, double cbar, double mu, double inv_rhobar,
+                          double uij_dot_xij) {
+  const double s = -mj * (-alpha * cbar * mu + beta * mu * mu) * inv_rhobar;
+  return uij_dot_xij < 0.0 ? s : 0.0;
 }
 
 }  // namespace edacsph::eq

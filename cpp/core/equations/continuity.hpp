@@ -1,5 +1,5 @@
 // Continuity equation and density diffusion. grad_i W_ij = F(r) x_ij, Fij = x_ij . grad_i W_ij
-// (negative), eta2 = 0.01 h^2.
+// (negative), ir2 = 1/(r^2 + eta2) with eta2 = 0.01 h^2.
 #pragma once
 
 namespace edacsph::eq {
@@ -13,9 +13,9 @@ inline double continuity(double mj, double uij_dot_gradW) { return mj * uij_dot_
 // delta-SPH term of Marrone et al. 2011, CMAME 200, without their renormalised-gradient correction):
 //   drho_i/dt += delta h c0 sum_j psi_ij . grad_i W_ij V_j,   psi_ij = 2 (rho_j - rho_i) x_ji/|x_ji|^2
 // With x_ji = -x_ij this is delta h c0 sum_j 2 (rho_i - rho_j) Fij/(r^2 + eta2) V_j, V_j = m_j/rho_j:
-// a Laplacian of rho (Fij < 0, so rho_i > rho_j lowers rho_i). `dhc` = delta h c0.
-inline double density_diffusion(double dhc, double Vj, double rhoi_minus_rhoj, double Fij, double r2, double eta2) {
-  return dhc * 2.0 * rhoi_minus_rhoj * Fij / (r2 + eta2) * Vj;
+// a Laplacian of rho (Fij < 0, so rho_i > rho_j lowers rho_i). `two_dhc` = 2 delta h c0.
+inline double density_diffusion(double two_dhc, double rhoi_minus_rhoj, double Fij, double ir2, double Vj) {
+  return two_dhc * rhoi_minus_rhoj * Fij * ir2 * Vj;
 }
 
 }  // namespace edacsph::eq

@@ -5,11 +5,9 @@
 // The momentum equation is unchanged: only the advection velocity is corrected.
 #pragma once
 
-#include "../types.hpp"
-
 namespace edacsph::eq {
 
-// The factor multiplying u_ij in du_i.
-inline double xsph_factor(double eps, double mj, double W, double rhobar) { return -eps * mj * W / rhobar; }
+// The factor multiplying u_ij in du_i, with inv_rhobar = 2/(rho_i + rho_j).
+inline double xsph_factor(double eps, double mj, double W, double inv_rhobar) { return -eps * mj * W * inv_rhobar; }
 
 }  // namespace edacsph::eq

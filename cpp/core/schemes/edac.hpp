@@ -15,6 +15,7 @@
 
 #include "../equations/artificial_viscosity.hpp"
 #include "../equations/edac.hpp"
+#include "../equations/interparticle.hpp"
 #include "../equations/momentum.hpp"
 #include "../equations/viscosity.hpp"
 #include "../sph/system.hpp"
@@ -84,10 +85,11 @@ void edac_rates_rows(System<D>& sys, const K& kern, const EdacParams<D>& P) {
   const double *irf = sf.inv_rho, *mrf = sf.m_rho, *prf = sf.p_rho2, *V2f = sf.x;
   const double *irw = sw.inv_rho, *mrw = sw.m_rho, *prw = sw.p_rho2, *V2w = sw.x;
 
-  // The equations are those of equations/*.hpp (tests/unit/test_rates.py checks them against a
-  // direct NumPy evaluation of the formulas), with the divisions of each pair replaced by the
-  // per-particle factors above and two reciprocals, 1/(rho_i + rho_j) and 1/(r^2 + eta2): called
-  // as written, the journal form makes nine divisions a pair and the loop waits on the divider.
+  // The pair terms are the functions of equations/*.hpp, called with the per-particle factors
+  // above and two reciprocals a pair, 1/(rho_i + rho_j) and 1/(r^2 + eta2), in place of the
+  // formulas' divisions (with a division per quotient the journal form makes nine a pair and the
+  // loop waits on the divider); tests/unit/test_rates.py checks the rates against a direct NumPy
+  // evaluation of the formulas.
   constexpr int kDp = D, kFields = D + 1;
   const NeighborList& ff = sys.ff();
   const NeighborList& fw = sys.fw();
@@ -113,28 +115,26 @@ void edac_rates_rows(System<D>& sys, const K& kern, const EdacParams<D>& P) {
       double sp, sv, diff, irs = 0.0;
       if constexpr (JOURNAL || AV) irs = 1.0 / (rhoi + rhoj);
       if constexpr (JOURNAL) {
-        const double Xm = (Vi2 + V2j) * inv_mi;
+        const double Xm = eq::ipa_volume_factor(Vi2, V2j, inv_mi);
         const double rr = rhoj * irs;  // rho_j/(rho_i + rho_j)
-        sp = -Xm * ((rhoj * pi_ + rhoi * pj) * irs);
-        sv = Xm * (kvisc * rr) * Fij * ir2;
-        diff = Xm * (kdiff * rr) * (pi - pj) * Fij * ir2;
+        sp = eq::ipa_pressure(Xm, pi_, rhoi, pj, rhoj, irs);
+        sv = eq::ipa_viscosity(Xm, eq::ipa_coefficient(kvisc, rr), Fij, ir2);
+        diff = eq::edac_diffusion_ipa(Xm, eq::ipa_coefficient(kdiff, rr), pi - pj, Fij, ir2);
       } else {
-        sp = -mj * (pri_ + prj);
-        sv = mj * nu * (rhoi + rhoj) * (inv_rhoi * irj) * Fij * ir2;
-        diff = 2.0 * mrj * nu_e * (pi - pj) * Fij * ir2;
+        sp = eq::monaghan_pressure(mj, pri_, prj);
+        sv = eq::morris_viscosity(mj, nu, rhoi, rhoj, inv_rhoi, irj, Fij, ir2);
+        diff = eq::edac_diffusion_seed(mrj, nu_e, pi - pj, Fij, ir2);
       }
       const double du0 = ui0 - uj0, du1 = ui1 - uj1, du2 = ui2 - uj2;
-      if constexpr (AV) {  // Monaghan's, the same c_s on both sides, rho_bar = (rho_i + rho_j)/2
+      if constexpr (AV) {  // Monaghan's, the same c_s on both sides (cbar = c_s), no beta term
         const double uxd = D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1;
-        const double mu = h * uxd * ir2;
-        const double av = mj * alpha * c0 * mu * (2.0 * irs);
-        sp += uxd < 0.0 ? av : 0.0;
+        sp += eq::monaghan_av(mj, alpha, 0.0, c0, eq::monaghan_av_mu(h, uxd, ir2), 2.0 * irs, uxd);
       }
       F[0][t] = sp * g0 + sv * (ui0 - uv0);
       F[1][t] = sp * g1 + sv * (ui1 - uv1);
       if constexpr (D == 3) F[2][t] = sp * g2 + sv * (ui2 - uv2);
       const double udg = D == 3 ? du0 * g0 + du1 * g1 + du2 * g2 : du0 * g0 + du1 * g1;
-      F[kDp][t] = kdiv * mrj * udg + diff;
+      F[kDp][t] = eq::edac_divergence(kdiv, mrj, udg) + diff;
       (void)x2, (void)g2, (void)uv2, (void)du2, (void)h, (void)alpha, (void)c0, (void)irs, (void)mj, (void)irj,
           (void)prj, (void)pri_, (void)V2j, (void)kvisc, (void)kdiff, (void)inv_rhoi, (void)inv_mi;
     };

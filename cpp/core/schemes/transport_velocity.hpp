@@ -6,6 +6,7 @@
 #pragma once
 
 #include "../equations/edac.hpp"
+#include "../equations/interparticle.hpp"
 #include "../equations/momentum.hpp"
 #include "../equations/transport_velocity.hpp"
 #include "../equations/viscosity.hpp"
@@ -88,13 +89,12 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
   double* mrw = sys.work(3, nw).data();
 
   // One row at a time: every entry's terms in one vectorised loop, then the sums (LaneSums).
-  // The equations are those of equations/*.hpp, evaluated with the divisions of each pair
-  // replaced by three reciprocals (1/r in the kernel gradient, 1/(rho_i + rho_j), 1/(r^2 + eta2))
-  // and per-particle factors (1/m_i, V_j^2, m_j/rho_j); the inter-particle averaged viscosity
-  // 2 mu_i mu_j/(mu_i + mu_j) is written 2 nu rho_i rho_j/(rho_i + rho_j). This changes results at
-  // the round-off level only (tests/unit/test_rates.py checks them against a direct NumPy
-  // evaluation of the formulas). Each entry contributes one term per component to each sum, and
-  // the sums are formed in an order fixed by the rows, so results do not depend on the thread count.
+  // The pair terms are the functions of equations/*.hpp, called with three reciprocals a pair
+  // (1/r in the kernel gradient, 1/(rho_i + rho_j), 1/(r^2 + eta2)) and per-particle factors
+  // (1/m_i, V_j^2, m_j/rho_j) in place of the formulas' divisions; the inter-particle averaged
+  // viscosity 2 mu_i mu_j/(mu_i + mu_j) is 2 nu rho_i rho_j/(rho_i + rho_j). tests/unit/test_rates.py
+  // checks the rates against a direct NumPy evaluation of the formulas. Each entry contributes one term per component
+  // to each sum, and the sums are formed in an order fixed by the rows, so results do not depend on the thread count.
   constexpr int kA = 0, kB = D, kDp = 2 * D, kFields = 2 * D + 1;
   const double nu = P.nu, eta2 = P.eta2, pb = P.pb, nu_e = P.nu_edac;
   const bool edac = P.edac;
@@ -147,7 +147,7 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
         const double wi0 = uh[0][i] - ui0, wi1 = uh[1][i] - ui1, wi2 = uh[D - 1][i] - ui2;
         const double A00 = rui0 * wi0, A01 = rui0 * wi1, A10 = rui1 * wi0, A11 = rui1 * wi1;
         const double A02 = rui0 * wi2, A12 = rui1 * wi2, A20 = rui2 * wi0, A21 = rui2 * wi1, A22 = rui2 * wi2;
-        (void)A02, (void)A12, (void)A20, (void)A21, (void)A22;
+        (void)A20, (void)A21, (void)A22;
         const double Vi2 = Vi * Vi, pia = pi - pa;
         const double kvisc = 2.0 * nu * rhoi, kdiff = 2.0 * nu_e * rhoi, kdiv = rhoi * c2;
 
@@ -156,14 +156,14 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
         auto common = [&](std::size_t t, double* const* F, double g0, double g1, double g2, double r2, double Fr,
                           double mrj, double rhoj, double V2j, double pj, double uj0, double uj1, double uj2,
                           double uv0, double uv1, double uv2) EDACSPH_INLINE {
-          const double Xm = (Vi2 + V2j) * inv_mi;
+          const double Xm = eq::ipa_volume_factor(Vi2, V2j, inv_mi);
           const double irs = 1.0 / (rhoi + rhoj);
           const double ir2 = 1.0 / (r2 + eta2);
-          const double sp = -Xm * ((rhoj * pia + rhoi * (pj - pa)) * irs);
+          const double sp = eq::ipa_pressure(Xm, pia, rhoi, pj - pa, rhoj, irs);  // both shifted by p_avg,i
           const double Fij = Fr * r2;
           const double rr = rhoj * irs;  // rho_j/(rho_i + rho_j)
-          const double sv = Xm * (kvisc * rr) * Fij * ir2;
-          const double bg = -pb * Xm;
+          const double sv = eq::ipa_viscosity(Xm, eq::ipa_coefficient(kvisc, rr), Fij, ir2);
+          const double bg = eq::background_pressure(pb, Xm);
           F[kA][t] = sp * g0 + sv * (ui0 - uv0);
           F[kA + 1][t] = sp * g1 + sv * (ui1 - uv1);
           F[kB][t] = bg * g0;
@@ -173,8 +173,8 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
             F[kB + 2][t] = bg * g2;
           }
           const double udg = (ui0 - uj0) * g0 + (ui1 - uj1) * g1 + (D == 3 ? (ui2 - uj2) * g2 : 0.0);
-          const double div = kdiv * mrj * udg;
-          const double diff = Xm * (kdiff * rr) * (pi - pj) * Fij * ir2;
+          const double div = eq::edac_divergence(kdiv, mrj, udg);
+          const double diff = eq::edac_diffusion_ipa(Xm, eq::ipa_coefficient(kdiff, rr), pi - pj, Fij, ir2);
           F[kDp][t] = div + diff;
           (void)g2, (void)uj2, (void)uv2;
           return Xm;
@@ -184,28 +184,25 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
 
         // Fluid sources, with the artificial stress (V_i^2 + V_j^2)/m_i * 0.5 * (A_i + A_j) grad W,
         // A_j = rho_j u_j (x) (uhat_j - u_j).
-        row_simd(box, rf, xi, xf,
-                 [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
-                     EDACSPH_INLINE {
-                       const double Fr = kern.F(r);
-                       const double g0 = Fr * x0, g1 = Fr * x1, g2 = Fr * x2;
-                       const double rhoj = rho[j];
-                       const double uj0 = uf[0][j], uj1 = uf[1][j], uj2 = uf[D - 1][j];
-                       const double Xm =
-                           common(t, F, g0, g1, g2, r2, Fr, mrf[j], rhoj, V2f[j], p[j], uj0, uj1, uj2, uj0, uj1, uj2);
-                       const double c = 0.5 * Xm;
-                       const double ru0 = rhoj * uj0, ru1 = rhoj * uj1, ru2 = rhoj * uj2;
-                       const double w0 = uh[0][j] - uj0, w1 = uh[1][j] - uj1, w2 = uh[D - 1][j] - uj2;
-                       if constexpr (D == 2) {
-                         F[kA][t] += c * ((A00 + ru0 * w0) * g0 + (A01 + ru0 * w1) * g1);
-                         F[kA + 1][t] += c * ((A10 + ru1 * w0) * g0 + (A11 + ru1 * w1) * g1);
-                       } else {
-                         F[kA][t] += c * ((A00 + ru0 * w0) * g0 + (A01 + ru0 * w1) * g1 + (A02 + ru0 * w2) * g2);
-                         F[kA + 1][t] += c * ((A10 + ru1 * w0) * g0 + (A11 + ru1 * w1) * g1 + (A12 + ru1 * w2) * g2);
-                         F[kA + 2][t] += c * ((A20 + ru2 * w0) * g0 + (A21 + ru2 * w1) * g1 + (A22 + ru2 * w2) * g2);
-                       }
-                       (void)ru2, (void)w2;
-                     });
+        row_simd(
+            box, rf, xi, xf,
+            [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+              const double Fr = kern.F(r);
+              const double g0 = Fr * x0, g1 = Fr * x1, g2 = Fr * x2;
+              const double rhoj = rho[j];
+              const double uj0 = uf[0][j], uj1 = uf[1][j], uj2 = uf[D - 1][j];
+              const double Xm =
+                  common(t, F, g0, g1, g2, r2, Fr, mrf[j], rhoj, V2f[j], p[j], uj0, uj1, uj2, uj0, uj1, uj2);
+              const double ru0 = rhoj * uj0, ru1 = rhoj * uj1, ru2 = rhoj * uj2;
+              const double w0 = uh[0][j] - uj0, w1 = uh[1][j] - uj1, w2 = uh[D - 1][j] - uj2;
+              F[kA][t] += eq::artificial_stress_term<D>(Xm, A00 + ru0 * w0, A01 + ru0 * w1, A02 + ru0 * w2, g0, g1, g2);
+              F[kA + 1][t] +=
+                  eq::artificial_stress_term<D>(Xm, A10 + ru1 * w0, A11 + ru1 * w1, A12 + ru1 * w2, g0, g1, g2);
+              if constexpr (D == 3)
+                F[kA + 2][t] +=
+                    eq::artificial_stress_term<D>(Xm, A20 + ru2 * w0, A21 + ru2 * w1, A22 + ru2 * w2, g0, g1, g2);
+              (void)ru2, (void)w2;
+            });
         // No self term in any rate (its terms are zero already, F(0) = 0, and left out of the sums).
         sums.add(F, rf, static_cast<std::int64_t>(i));
 

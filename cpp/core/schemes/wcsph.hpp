@@ -142,17 +142,13 @@ void wcsph_rates_rows(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
       const double irs2 = 2.0 / (rhoi + rhoj);  // 1/rho_bar
       const double du0 = ui0 - uj0, du1 = ui1 - uj1, du2 = ui2 - uj2;
       const double udg = D == 3 ? du0 * g0 + du1 * g1 + du2 * g2 : du0 * g0 + du1 * g1;
-      F[kRho][t] = mj * udg + dhc2 * (rhoi - rhoj) * Fij * ir2 * mrj;  // continuity + density diffusion
-      double s = -mj * (pri + prj);                                    // Monaghan's pressure gradient
+      // continuity + density diffusion (0 when delta = 0)
+      F[kRho][t] = eq::continuity(mj, udg) + eq::density_diffusion(dhc2, rhoi - rhoj, Fij, ir2, mrj);
+      double s = eq::monaghan_pressure(mj, pri, prj);
       const double uxd = D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1;
-      const double mu = h * uxd * ir2;  // Monaghan's artificial viscosity, approaching pairs only
-      const double av = -mj * (-alpha * (0.5 * (ci + cj)) * mu + beta * mu * mu) * irs2;
-      s += uxd < 0.0 ? av : 0.0;
-      if constexpr (TENSILE) {
-        const double fw_ = kern.W(r) * inv_wdx, f2 = fw_ * fw_;
-        s += -mj * (Ri + Rj) * f2 * f2;
-      }
-      const double sv = mj * nu * (rhoi + rhoj) * (inv_rhoi * irj) * Fij * ir2;  // Morris (0 when nu = 0)
+      s += eq::monaghan_av(mj, alpha, beta, 0.5 * (ci + cj), eq::monaghan_av_mu(h, uxd, ir2), irs2, uxd);
+      if constexpr (TENSILE) s += eq::tensile_correction(mj, Ri, Rj, kern.W(r) * inv_wdx);
+      const double sv = eq::morris_viscosity(mj, nu, rhoi, rhoj, inv_rhoi, irj, Fij, ir2);  // 0 when nu = 0
       F[0][t] = s * g0 + sv * (ui0 - uv0);
       F[1][t] = s * g1 + sv * (ui1 - uv1);
       if constexpr (D == 3) F[2][t] = s * g2 + sv * (ui2 - uv2);
@@ -167,7 +163,7 @@ void wcsph_rates_rows(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
                const double irs2 = entry(t, x0, x1, x2, r2, r, m[j], rho[j], prf[j], mrf[j], irf[j], Rf[j], cs[j], uj0,
                                          uj1, uj2, uj0, uj1, uj2);
                if constexpr (XSPH) {
-                 const double c = -eps * m[j] * kern.W(r) * irs2;
+                 const double c = eq::xsph_factor(eps, m[j], kern.W(r), irs2);
                  F[kX][t] = c * (ui0 - uj0);
                  F[kX + 1][t] = c * (ui1 - uj1);
                  if constexpr (D == 3) F[kX + 2][t] = c * (ui2 - uj2);

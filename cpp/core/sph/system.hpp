@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../cell_list.hpp"
+#include "../equations/density.hpp"
 #include "../equations/wall_adami.hpp"
 #include "../kernels.hpp"
 #include "../neighbors.hpp"
@@ -100,7 +101,7 @@ class System {
         // a thread-local buffer: in a shared library each costs a call)
         build_neighbor_list(fcells_, true, ff_, [&kern, out](std::size_t i, double* r2, std::size_t m) {
 #pragma omp simd
-          for (std::size_t t = 0; t < m; ++t) r2[t] = kern.W(std::sqrt(r2[t]));
+          for (std::size_t t = 0; t < m; ++t) r2[t] = eq::number_density_term(kern, std::sqrt(r2[t]));
           out[i] = lane_sum(r2, m);
         });
       });
