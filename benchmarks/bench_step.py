@@ -126,8 +126,21 @@ def _quartiles(v: list[float]) -> tuple[float, float, float]:
     return float(q1), float(q2), float(q3)
 
 
-def _worker(nx: int, threads: int, work: float) -> dict[str, float]:
-    """One process at a fixed thread count: median seconds per step and per tv_rates call."""
+def host_steal_seconds() -> float | None:
+    """CPU time the hypervisor has taken from this machine's CPUs since boot (the steal column of
+    /proc/stat, all CPUs), or None where there is no such count."""
+    try:
+        with open("/proc/stat") as fh:
+            fields = fh.readline().split()
+        return int(fields[8]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def _worker(nx: int, threads: int, work: float) -> dict[str, float | None]:
+    """One process at a fixed thread count: median seconds per step and per tv_rates call; the
+    process's CPU time per step (every thread, waits included) and the share of the machine's CPU
+    time the hypervisor took (steal) while the steps were timed."""
     edacsph.set_threads(threads)
     sim = make_sim(nx)
     n = len(sim.scene.fluid)
@@ -136,10 +149,18 @@ def _worker(nx: int, threads: int, work: float) -> dict[str, float]:
     time_steps(sim, max(2, nsteps // 3), k)  # warm-up
     k += max(2, nsteps // 3)
     blocks = []
+    st0, cpu0, wall0 = host_steal_seconds(), time.process_time(), time.perf_counter()
     for _ in range(3):
         blocks.append(time_steps(sim, nsteps, k) / nsteps)
         k += nsteps
-    return dict(step=float(np.median(blocks)), tv_rates=_tv_rates_seconds(sim, max(5, nsteps)))
+    wall, cpu, st1 = time.perf_counter() - wall0, time.process_time() - cpu0, host_steal_seconds()
+    steal = None if st0 is None or st1 is None else (st1 - st0) / (wall * (os.cpu_count() or 1))
+    return dict(
+        step=float(np.median(blocks)),
+        cpu_step=cpu / (3 * nsteps),
+        steal=steal,
+        tv_rates=_tv_rates_seconds(sim, max(5, nsteps)),
+    )
 
 
 def _spawn(nx: int, threads: int, work: float) -> subprocess.Popen:
@@ -154,20 +175,26 @@ def _collect(proc: subprocess.Popen) -> dict[str, float]:
     return json.loads(out.strip().splitlines()[-1])
 
 
-def _pysph_seconds_per_step(python: str, nx: int, threads: int, work: float) -> float:
+def _pysph_seconds_per_step(
+    python: str, nx: int, threads: int, work: float
+) -> tuple[float, float | None]:
     """PySPH's Taylor-Green EDAC (its OpenMP build, OMP_NUM_THREADS=threads): seconds per step of
-    its solver loop, set-up and code generation excluded (pysph_run.py times the loop)."""
+    its solver loop, set-up and code generation excluded (pysph_run.py times the loop), and the
+    share of the machine's CPU time stolen during the whole run (set-up included)."""
     steps = max(50, int(work / (nx * nx)))
     peer = dict(example="taylor_green", scheme="edac")
     with tempfile.TemporaryDirectory(prefix="edacsph-pysph-") as d:
         # threads=2 in the command selects PySPH's --openmp build; OMP_NUM_THREADS sets the count
         cmd = suite.pysph_command(python, dict(nx=nx, dt=1e-4), peer, 1e9, 2, d, max_steps=steps)
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        st0, wall0 = host_steal_seconds(), time.perf_counter()
         r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        wall, st1 = time.perf_counter() - wall0, host_steal_seconds()
     out = suite.json_line(r.stdout, "PYSPH_RUN_JSON ")
     if r.returncode != 0 or out is None:
         raise RuntimeError(f"PySPH run failed (exit {r.returncode}): {r.stderr.strip()[-300:]}")
-    return out["run_wall"] / out["steps"]
+    steal = None if st0 is None or st1 is None else (st1 - st0) / (wall * (os.cpu_count() or 1))
+    return out["run_wall"] / out["steps"], steal
 
 
 def _pysph_python(python: str | None) -> str | None:
@@ -181,6 +208,28 @@ def _pysph_python(python: str | None) -> str | None:
     return python
 
 
+# A 2-thread run during which the hypervisor took less than this share of the machine's CPU time
+# counts as quiet. With one thread busy, the other CPU idles and hides the host's contention (1-thread
+# runs here show none); with both busy it shows as steal, and a thread whose CPU is taken for a
+# while holds the other up at the next barrier: 2 % of steal was seen to cost a third of the speed-up.
+STEAL_QUIET = 0.001
+
+
+def _print_quiet(code: str, speedup: list[float], steal: list[float | None]) -> None:
+    """The steal seen by a code's 2-thread runs, and its speed-up over the quiet rounds alone."""
+    if not steal or any(v is None for v in steal):
+        return
+    quiet = [x for x, v in zip(speedup, steal, strict=True) if v < STEAL_QUIET]
+    line = (
+        f"{'':>14} {code}: steal during the 2-thread runs median {100 * np.median(steal):.2f} %,"
+        f" largest {100 * max(steal):.2f} %; {len(quiet)} of {len(steal)} rounds under"
+        f" {100 * STEAL_QUIET:.1f} %"
+    )
+    if quiet:
+        line += f", step x2 over those {' '.join(f'{x:.2f}' for x in sorted(quiet))}"
+    print(line)
+
+
 def scaling(nxs: list[int], rounds: int, work: float, pysph: str | None = None) -> list[dict]:
     """Per round, in fresh processes: 1 thread alone, 2 threads, and two 1-thread runs at once;
     with ``pysph`` (an interpreter that has PySPH), also PySPH's step on 1 and on 2 threads."""
@@ -190,6 +239,7 @@ def scaling(nxs: list[int], rounds: int, work: float, pysph: str | None = None) 
     rows = []
     for nx in nxs:
         step, ctrl, host, peer = [], [], [], []
+        cpu_ratio, steal2, peer_steal = [], [], []
         for r in range(rounds):
             # alternate which comes first, so that a drift of the machine falls on both
             if r % 2 == 0:
@@ -201,12 +251,15 @@ def scaling(nxs: list[int], rounds: int, work: float, pysph: str | None = None) 
             pair = [_spawn(nx, 1, work), _spawn(nx, 1, work)]
             both = [_collect(p) for p in pair]
             step.append(one["step"] / two["step"])
+            cpu_ratio.append(two["cpu_step"] / one["cpu_step"])
+            steal2.append(two["steal"])
             ctrl.append(one["tv_rates"] / two["tv_rates"])
             host.append(2.0 * one["step"] / (0.5 * (both[0]["step"] + both[1]["step"])))
             if pysph:
                 order = (1, 2) if r % 2 == 0 else (2, 1)
                 t = {k: _pysph_seconds_per_step(pysph, nx, k, work) for k in order}
-                peer.append(t[1] / t[2])
+                peer.append(t[1][0] / t[2][0])
+                peer_steal.append(t[2][1])
         n = nx * nx
         row = dict(
             nx=nx,
@@ -215,14 +268,24 @@ def scaling(nxs: list[int], rounds: int, work: float, pysph: str | None = None) 
             step_speedup=step,
             tv_rates_speedup=ctrl,
             two_process_throughput=host,
+            cpu_time_ratio=cpu_ratio,
+            steal_two_threads=steal2,
         )
         series = [step, ctrl, host]
         if pysph:
             row["pysph_step_speedup"] = peer
+            row["pysph_steal_two_threads"] = peer_steal
             series.append(peer)
         rows.append(row)
         cells = [_quartiles(v) for v in series]
         print(f"{nx:>5} {n:>8} " + " ".join(f"{a:>7.2f} {b:.2f} {c:.2f}" for a, b, c in cells))
+        print(
+            f"{'':>14} CPU time of the 2-thread run over the 1-thread one (waits included): "
+            f"median {np.median(cpu_ratio):.3f}"
+        )
+        _print_quiet("edacsph", step, steal2)
+        if pysph:
+            _print_quiet("PySPH", peer, peer_steal)
     return rows
 
 
