@@ -98,9 +98,49 @@ def run_seconds_per_step(nx: int, steps: int, repeats: int = 5) -> float:
     return float(np.median(out))
 
 
+class _TimedSystem:
+    """The simulation's core system, with the wall time spent inside its calls added up (a
+    forwarding proxy: attributes pass through, callables come back wrapped in a timer)."""
+
+    def __init__(self, system: object) -> None:
+        self._system = system
+        self.inside = 0.0
+
+    def __getattr__(self, name: str) -> object:
+        attr = getattr(self._system, name)
+        if not callable(attr):
+            return attr
+
+        def timed(*args: object, **kwargs: object) -> object:
+            t0 = time.perf_counter()
+            try:
+                return attr(*args, **kwargs)
+            finally:
+                self.inside += time.perf_counter() - t0
+
+        return timed
+
+
+def outside_core_share(nx: int, steps: int, repeats: int = 5) -> float:
+    """Median share of Simulation.run()'s wall time spent outside the core's calls: Python, the
+    bindings' argument handling and the proxy's own timing (so an upper bound of Python's share)."""
+    out = []
+    for _ in range(repeats):
+        scene = cases.get("taylor_green").make(nx=nx)
+        sim = edacsph.Simulation(scene, "edac-tv", tf=1e9, max_steps=steps)
+        proxy = _TimedSystem(sim.system)
+        sim.system = proxy
+        t0 = time.perf_counter()
+        sim.run()
+        total = time.perf_counter() - t0
+        out.append(1.0 - proxy.inside / total)
+    return float(np.median(out))
+
+
 def overhead(nxs: list[int], threads: list[int]) -> None:
     print(
         f"{'nx':>5} {'threads':>7} {'run ms/step':>11} {'8x8 ms/step':>11} {'Python share <=':>15}"
+        f" {'outside core':>12}"
     )
     for t in threads:
         edacsph.set_threads(t)
@@ -108,7 +148,11 @@ def overhead(nxs: list[int], threads: list[int]) -> None:
         for nx in nxs:
             n = nx * nx
             full = run_seconds_per_step(nx, max(20, int(2e6 / n)))
-            print(f"{nx:>5} {t:>7} {1e3 * full:>11.3f} {1e3 * tiny:>11.4f} {tiny / full:>14.1%}")
+            outside = outside_core_share(nx, max(20, int(2e6 / n)))
+            print(
+                f"{nx:>5} {t:>7} {1e3 * full:>11.3f} {1e3 * tiny:>11.4f} {tiny / full:>14.1%}"
+                f" {outside:>12.1%}"
+            )
 
 
 def _tv_rates_seconds(sim: edacsph.Simulation, reps: int) -> float:
