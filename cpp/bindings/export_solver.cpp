@@ -145,8 +145,10 @@ void export_system(py::module_& m, const char* name) {
       .def(
           "pec_tv_step",
           [](S& s, double dt, const std::vector<std::array<std::string, 3>>& sc, bool predict) {
-            pec_tv_step(s.fluid(), dt, scalar_vars(sc), predict);
-            if (!predict) s.wrap_fluid();
+            if (predict)
+              pec_tv_step(s.fluid(), dt, scalar_vars(sc), true);
+            else  // the wrap in the step's own region
+              pec_tv_step(s.fluid(), dt, scalar_vars(sc), false, [&s] { s.wrap_fluid_in_region(); });
           },
           py::arg("dt"), py::arg("scalars"), py::arg("predict"), release())
       .def(
@@ -165,8 +167,7 @@ void export_system(py::module_& m, const char* name) {
       .def(
           "pec_correct",
           [](S& s, double dt, const std::vector<std::array<std::string, 3>>& sc) {
-            pec_correct(s.fluid(), dt, scalar_vars(sc));
-            s.wrap_fluid();
+            pec_correct(s.fluid(), dt, scalar_vars(sc), [&s] { s.wrap_fluid_in_region(); });
           },
           py::arg("dt"), py::arg("scalars"), release())
       .def(

@@ -101,8 +101,14 @@ void pec_predict(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
   }
 }
 
-template <int D>
-void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& scalars) {
+// `after()`, if given to a step, runs on every thread of the step's region once its elementwise loops
+// are handed out (System::wrap_fluid_in_region after a correction: one region fewer a step).
+struct NoAfter {
+  void operator()() const {}
+};
+
+template <int D, class After = NoAfter>
+void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& scalars, After&& after = {}) {
   const auto x = f.positions();
   const auto u = f.velocities();
   const auto a = cols<D>(f, Names<D>::acc);
@@ -120,6 +126,7 @@ void pec_correct(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
       });
     }
     pec_scalars(f.size(), dt, sc, false);
+    after();
   }
 }
 
@@ -211,8 +218,9 @@ inline void tv_kick_drift(std::size_t n, double* u, double* uh, double* x, doubl
 // PEC midpoint with a transport velocity u^ (the EDAC-TV stepper of the reference implementation):
 //   predict:  u = u0 + dt/2 a,  u^ = u + dt/2 a^,  x = x0 + dt/2 u^,  scalars as pec_predict
 //   correct:  u = u0 + dt a,    u^ = u + dt a^,    x = x0 + dt u^
-template <int D>
-void pec_tv_step(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& scalars, bool predict) {
+template <int D, class After = NoAfter>
+void pec_tv_step(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& scalars, bool predict,
+                 After&& after = {}) {
   const auto x = f.positions();
   const auto u = f.velocities();
   const auto a = cols<D>(f, Names<D>::acc);
@@ -231,6 +239,7 @@ void pec_tv_step(ParticleArray<D>& f, double dt, const std::vector<ScalarVar>& s
         tv_kick_drift<false>(f.size(), u[d], uh[d], x[d], u0[d], x0[d], a[d], ah[d], s, s);
     }
     pec_scalars(f.size(), s, sc, predict);
+    after();
   }
 }
 

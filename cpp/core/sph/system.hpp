@@ -70,9 +70,17 @@ class System {
 
   // Wrap fluid positions into the box on periodic axes.
   void wrap_fluid() {
+#pragma omp parallel  // one region for every axis
+    wrap_fluid_in_region();
+  }
+
+  // The same, called by every thread of an enclosing region: a barrier first (the positions may
+  // have just been written by other threads), no barrier after. Scalar loops: almost no particle
+  // needs wrapping, and a vectorised loop computes the wrap's fmod for every lane.
+  void wrap_fluid_in_region() {
     auto x = fluid_->positions();
     const auto n = static_cast<std::int64_t>(fluid_->size());
-#pragma omp parallel  // one region for every axis
+#pragma omp barrier
     for (int a = 0; a < D; ++a) {
       if (!box_.periodic[a]) continue;
       double* xa = x[a];
@@ -151,6 +159,13 @@ class System {
     // the fluid-fluid sums of the last update_neighbors(.., true), once
     const double* built = ff_sigma_ready_ && ff_sigma_.size() == f.size() ? ff_sigma_.data() : nullptr;
     ff_sigma_ready_ = false;
+    if (built && !walls) {  // nothing to add: a plain elementwise pass
+      for_each_particle_simd(f.size(), [=](std::size_t i) {
+        sig[i] = built[i];
+        if (rho) rho[i] = m[i] * built[i];
+      });
+      return;
+    }
     for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
       const Vec<D> xi = load<D>(xf, i);
       double s = built ? built[i] : row_kernel_sum(box_, ff_, i, xi, xf, kern, rs, 0.0);
