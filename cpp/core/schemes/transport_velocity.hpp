@@ -92,9 +92,10 @@ void tv_rates(System<D>& sys, const K& kern, const TvParams<D>& P) {
   // The pair terms are the functions of equations/*.hpp, called with three reciprocals a pair
   // (1/r in the kernel gradient, 1/(rho_i + rho_j), 1/(r^2 + eta2)) and per-particle factors
   // (1/m_i, V_j^2, m_j/rho_j) in place of the formulas' divisions; the inter-particle averaged
-  // viscosity 2 mu_i mu_j/(mu_i + mu_j) is 2 nu rho_i rho_j/(rho_i + rho_j). tests/unit/test_rates.py
-  // checks the rates against a direct NumPy evaluation of the formulas. Each entry contributes one term per component
-  // to each sum, and the sums are formed in an order fixed by the rows, so results do not depend on the thread count.
+  // viscosity 2 mu_i mu_j/(mu_i + mu_j) is 2 nu rho_i rho_j/(rho_i + rho_j).
+  // tests/unit/test_rates.py checks the rates against a direct NumPy evaluation of the formulas.
+  // Each entry contributes one term per component to each sum, and the sums are formed in an
+  // order fixed by the rows, so results do not depend on the thread count.
   constexpr int kA = 0, kB = D, kDp = 2 * D, kFields = 2 * D + 1;
   const double nu = P.nu, eta2 = P.eta2, pb = P.pb, nu_e = P.nu_edac;
   const bool edac = P.edac;
