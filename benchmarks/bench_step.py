@@ -7,7 +7,7 @@ stages of one step are also timed one by one (median over the timed steps).
 
     python benchmarks/bench_step.py [--nx 50 100 200] [--threads 1 2] [--stages] [--json out.json]
     python benchmarks/bench_step.py --overhead [--nx 100]
-    python benchmarks/bench_step.py --scaling [--nx 100 316 1000] [--rounds 9] [--pysph /usr/bin/python3]
+    python benchmarks/bench_step.py --scaling [--nx 100 316 1000] [--rounds 9] [--work 4e6] [--pysph /usr/bin/python3]
 
 ``--scaling`` measures the 2-thread speed-up the way a user meets it, each thread count in a
 process of its own (switching the count inside one process can leave the second thread badly
@@ -17,7 +17,11 @@ the step's speed-up; that of ``tv_rates`` alone (a loop with no serial part, equ
 particle and no shared writes: what the machine gives a perfectly parallel loop in one process);
 and the throughput of the two concurrent processes over one (what the host gives two
 independent jobs); with ``--pysph``, PySPH's own Taylor-Green EDAC on 1 and 2 threads (its OpenMP
-build both times) in the same round. Quartiles over the rounds.
+build both times) in the same round. Quartiles over the rounds; then the median ratio of the
+runs' CPU time (2 threads over 1, waits included) and, on Linux, the steal each code's 2-thread
+runs saw (the hypervisor's share of the machine's CPU time, /proc/stat) with the speed-ups of the
+rounds that saw almost none. ``--overhead`` bounds Python's share of a step two ways: an 8 x 8
+run over a full one, and run()'s wall time outside the core's calls.
 """
 
 from __future__ import annotations
