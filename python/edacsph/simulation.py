@@ -380,8 +380,11 @@ class Simulation:
 
     # -- the loop ------------------------------------------------------------------------------
     def _check(self) -> None:
-        """Stop with a message naming step, time and quantity when the state is invalid."""
-        props = [p for p in self.scheme.evolved() if p in self.scene.fluid]
+        """Stop with a message naming step, time and quantity when the state is invalid: a
+        non-finite evolved property or carried rate (the next step would use it, and a snapshot
+        would keep it), or a particle outside the box."""
+        names = self.scheme.evolved() + self.scheme.stored_rates(self.scene.dim)
+        props = [p for p in dict.fromkeys(names) if p in self.scene.fluid]
         name, idx = self.system.first_non_finite(False, props)
         if idx >= 0:
             raise BlowUpError(

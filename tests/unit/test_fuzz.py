@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 from conftest import brute_force_pairs
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
@@ -108,6 +108,9 @@ def test_particle_array_set_never_corrupts(n, values, name):
     scheme=st.sampled_from(["edac", "edac-tv", "wcsph"]),
     steps=st.integers(1, 15),
 )
+# found by this test: the evolved fields still finite after the last step, a carried rate (au)
+# already infinite; the check now covers the carried rates too
+@example(nx=7, re=3.0, dtf=19.0, scheme="wcsph", steps=8)
 def test_runs_finish_finite_or_report_blow_up(nx, re, dtf, scheme, steps):
     """Random resolutions, Reynolds numbers and time steps up to 20x the stable one: either the
     run ends with finite fields or it raises BlowUpError naming what went wrong."""

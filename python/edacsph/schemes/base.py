@@ -170,7 +170,7 @@ class Scheme(ABC):
         return {a: list(props) for a, props in self.snapshot_layout(dim).items()}
 
     def evolved(self) -> list[str]:
-        """Fluid properties checked for NaN every step."""
+        """Fluid properties checked for NaN every step (with the carried rates, stored_rates)."""
         return ["x", "y", "u", "v", "p"]
 
 
