@@ -185,6 +185,14 @@ def host_steal_seconds() -> float | None:
         return None
 
 
+def steal_share(st0: float | None, st1: float | None, wall: float) -> float | None:
+    """The share of the machine's CPU time stolen over ``wall`` seconds, from two readings of
+    host_steal_seconds() (None if either is missing)."""
+    if st0 is None or st1 is None:
+        return None
+    return (st1 - st0) / (wall * (os.cpu_count() or 1))
+
+
 def _worker(nx: int, threads: int, work: float) -> dict[str, float | None]:
     """One process at a fixed thread count: median seconds per step and per tv_rates call; the
     process's CPU time per step (every thread, waits included) and the share of the machine's CPU
@@ -202,11 +210,10 @@ def _worker(nx: int, threads: int, work: float) -> dict[str, float | None]:
         blocks.append(time_steps(sim, nsteps, k) / nsteps)
         k += nsteps
     wall, cpu, st1 = time.perf_counter() - wall0, time.process_time() - cpu0, host_steal_seconds()
-    steal = None if st0 is None or st1 is None else (st1 - st0) / (wall * (os.cpu_count() or 1))
     return dict(
         step=float(np.median(blocks)),
         cpu_step=cpu / (3 * nsteps),
-        steal=steal,
+        steal=steal_share(st0, st1, wall),
         tv_rates=_tv_rates_seconds(sim, max(5, nsteps)),
     )
 
@@ -241,8 +248,7 @@ def _pysph_seconds_per_step(
     out = suite.json_line(r.stdout, "PYSPH_RUN_JSON ")
     if r.returncode != 0 or out is None:
         raise RuntimeError(f"PySPH run failed (exit {r.returncode}): {r.stderr.strip()[-300:]}")
-    steal = None if st0 is None or st1 is None else (st1 - st0) / (wall * (os.cpu_count() or 1))
-    return out["run_wall"] / out["steps"], steal
+    return out["run_wall"] / out["steps"], steal_share(st0, st1, wall)
 
 
 def _pysph_python(python: str | None) -> str | None:

@@ -78,9 +78,8 @@ void wcsph_state(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
 // with per-particle factors (p_j/rho_j^2, m_j/rho_j, 1/rho_j, Monaghan's R_j) and two reciprocals a
 // pair, 1/(rho_i + rho_j) and 1/(r^2 + eta2), in place of the formulas' divisions
 // (tests/unit/test_wcsph.py checks the rates against a direct NumPy evaluation with every option
-// on). The options
-// that need the kernel value (tensile correction, XSPH) are chosen at compile time; the others
-// enter as factors that are zero when off (a zero term adds +0 to a sum).
+// on). The options that need the kernel value (tensile correction, XSPH) are chosen at compile
+// time; the others enter as factors that are zero when off (a zero term adds +0 to a sum).
 template <bool TENSILE, bool XSPH, int D, class K>
 void wcsph_rates_rows(System<D>& sys, const K& kern, const WcsphParams<D>& P) {
   using PA = ParticleArray<D>;

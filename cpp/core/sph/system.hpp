@@ -75,8 +75,9 @@ class System {
   }
 
   // The same, called by every thread of an enclosing region: a barrier first (the positions may
-  // have just been written by other threads), no barrier after. Scalar loops: almost no particle
-  // needs wrapping, and a vectorised loop computes the wrap's fmod for every lane.
+  // have just been written by other threads), no barrier after. Scalar loops, as before: almost
+  // no particle needs wrapping, and a vectorised loop would evaluate the wrap's fmod branch for
+  // every lane (it timed slower in omp_timeline.py).
   void wrap_fluid_in_region() {
     auto x = fluid_->positions();
     const auto n = static_cast<std::int64_t>(fluid_->size());
