@@ -191,7 +191,8 @@ def test_number_density_summed_during_the_neighbour_build(case, kernel):
     np.testing.assert_array_equal(f["rho"], f["m"] * f["sigma"])
     # used once: move the fluid (keeping the lists) and the next call sums at the new positions,
     # as does every call after it, bitwise alike
-    f["x"] = f["x"] + 1e-3 * sim.scene.dx * np.sin(np.arange(len(f)))  # along x: periodic in every case
+    # along x: periodic in every case
+    f["x"] = f["x"] + 1e-3 * sim.scene.dx * np.sin(np.arange(len(f)))
     s.number_density(True)
     moved = f["sigma"].copy()
     assert np.abs(moved - separate).max() > 1e-9 * np.abs(separate).max()
