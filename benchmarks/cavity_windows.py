@@ -4,19 +4,23 @@ The suite scores the lid-driven cavity (Re = 100) on centreline profiles average
 five outputs, 0.5 apart, at t = 10 (``suite.CAVITY_AVERAGE``). At nx = 25-50 that flow still
 moves by several per cent of U over the window, so one window's error is partly the moment's.
 This script runs each scheme once to ``--tf`` and scores the same five-output windows ending at
-each of ``--ends``, for edacsph with its carried rates rounded to 16 bits (the default), 24 bits
-(plain float32) and kept in float64 (``--rates``: round-off-level variants of the same method),
-and for PySPH's matching scheme at the same settings when it is installed. Every run uses one
-thread and they run ``--jobs`` at a time (timings are not the point here).
+each of ``--ends`` (in any order; windows may overlap), for edacsph with its carried rates
+rounded to 16 bits (the default), 24 bits (plain float32) and kept in float64 (``--rates``:
+round-off-level variants of the same method), and for PySPH's matching scheme at the same
+settings when it is installed. Every run uses one thread and they run ``--jobs`` at a time
+(timings are not the point here). A failed or blown-up run is reported as such in the table and
+the JSON, and the other runs go on.
 
     python benchmarks/cavity_windows.py [--nx 25 50] [--schemes edac-tv tvf] [--rates 16 24 f64]
-        [--tf 20] [--ends 10 15 20] [--pysph /usr/bin/python3] [--jobs 2] [--json out.json]
+        [--tf 20] [--ends 10 15 20] [--pysph /usr/bin/python3] [--jobs 2] [--timeout S]
+        [--json out.json]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -40,66 +44,102 @@ def window_steps(tend: float, dt: float) -> list[int]:
 
 def score(states: list[dict[str, Any]], spec: dict[str, Any]) -> dict[str, float]:
     e = suite.cavity_average_errors(states, spec)
+    bad = [k for k in ("rms", "max", "spread") if not math.isfinite(e[k])]
+    if bad:
+        raise ValueError(f"non-finite {bad[0]} (a blown-up run?)")
     return {k: e[k] for k in ("rms", "max", "spread")}
 
 
 def worker(scheme_name: str, nx: int, rates: str, tf: float, ends: list[float]) -> dict[str, Any]:
-    """One edacsph run to ``tf`` (one thread), stopping at each window's outputs to copy them."""
+    """One edacsph run to ``tf`` (one thread): it stops at every output any window needs, in step
+    order (windows may overlap and come in any order), keeps a copy of each, then scores them."""
     from edacsph import Simulation, cases, schemes
 
     spec = suite.edacsph_setup("cavity", scheme_name, nx, native=False)
     scheme = schemes.get(scheme_name, **spec["options"])
     scene = cases.get("cavity").make(**spec["make"])
     sim = Simulation(scene, scheme, tf=tf, dt=spec["dt"], threads=1, **RATES[rates])
-    out: dict[str, Any] = {}
-    for tend in ends:
-        states = []
-        for s in window_steps(tend, sim.dt):
-            sim.max_steps = s
-            sim.run()
-            states.append(
-                {
-                    n: {k: pa[k].copy() for k in ("x", "y", "u", "v", "m", "rho")}
-                    for n, pa in scene.arrays().items()
-                }
-            )
-        out[repr(tend)] = score(states, spec)
-    return out
+    wanted = {tend: window_steps(tend, sim.dt) for tend in ends}
+    kept: dict[int, dict[str, Any]] = {}
+    for s in sorted(set().union(*wanted.values())):
+        sim.max_steps = s
+        sim.run()
+        if sim.step_count != s:
+            raise RuntimeError(f"the run stopped at step {sim.step_count}, short of {s}")
+        kept[s] = {
+            n: {k: pa[k].copy() for k in ("x", "y", "u", "v", "m", "rho")}
+            for n, pa in scene.arrays().items()
+        }
+    return {repr(tend): score([kept[s] for s in steps], spec) for tend, steps in wanted.items()}
 
 
-def run_edacsph(scheme: str, nx: int, rates: str, tf: float, ends: list[float]) -> dict[str, Any]:
+def run_edacsph(
+    scheme: str, nx: int, rates: str, tf: float, ends: list[float], timeout: float
+) -> dict[str, Any]:
     cmd = [sys.executable, __file__, "--worker", scheme, str(nx), rates, repr(tf)]
     cmd += [repr(e) for e in ends]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    res = subprocess.run(cmd, capture_output=True, text=True, env=env)
-    data = suite.json_line(res.stdout, "WINDOWS_JSON ")
+    res = suite.run_child(cmd, dict(os.environ, OMP_NUM_THREADS="1"), timeout)
+    data = suite.json_line(res["stdout"], "WINDOWS_JSON ")
     if data is None:
-        return {"status": "failed", "message": suite._tail(res.stderr) or f"exit {res.returncode}"}
+        why = f"timed out after {timeout:g} s" if res["timed_out"] else suite._tail(res["stderr"])
+        return {"status": "failed", "message": why or f"exit {res['rc']}"}
     return {"status": "ok", "windows": data}
 
 
-def run_pysph(python: str, scheme: str, nx: int, tf: float, ends: list[float]) -> dict[str, Any]:
-    """PySPH's matching scheme to ``tf`` with outputs 0.5 apart, scored on the same windows."""
+def run_pysph(
+    python: str, scheme: str, nx: int, tf: float, ends: list[float], timeout: float
+) -> dict[str, Any]:
+    """PySPH's matching scheme to ``tf`` with outputs 0.5 apart, scored on the same windows. A
+    failure of any kind is reported in the record (as the suite does), never raised."""
     spec = suite.edacsph_setup("cavity", scheme, nx, native=False)
     spec.update(case="cavity", scheme=scheme, nx=nx)
     peer = suite.PEERS[("cavity", scheme)]
-    with tempfile.TemporaryDirectory(prefix="pysph-cavwin-") as outdir:
-        cmd = suite.pysph_command(python, spec, peer, tf, 1, outdir)
-        res = suite.run_child(cmd, dict(os.environ, OMP_NUM_THREADS="1"), 4 * 3600)
-        if suite.json_line(res["stdout"], "PYSPH_RUN_JSON ") is None:
-            return {"status": "failed", "message": suite._tail(res["stderr"])}
-        by_step = {int(Path(f).stem.rsplit("_", 1)[-1]): f for f in suite.pysph_snapshots(outdir)}
-        out: dict[str, Any] = {}
-        for tend in ends:
-            want = window_steps(tend, spec["dt"])
-            missing = [k for k in want if k not in by_step]
-            if missing:  # a window whose last output is not a multiple of the output frequency
-                return {"status": "failed", "message": f"PySPH wrote no output at steps {missing}"}
-            states = [
-                suite.pysph_state(suite.read_pysph_snapshot(outdir, by_step[k])[0]) for k in want
-            ]
-            out[repr(tend)] = score(states, spec)
+    try:
+        with tempfile.TemporaryDirectory(prefix="pysph-cavwin-") as outdir:
+            cmd = suite.pysph_command(python, spec, peer, tf, 1, outdir)
+            res = suite.run_child(cmd, dict(os.environ, OMP_NUM_THREADS="1"), timeout)
+            if suite.json_line(res["stdout"], "PYSPH_RUN_JSON ") is None:
+                why = f"timed out after {timeout:g} s" if res["timed_out"] else ""
+                return {"status": "failed", "message": why or suite._tail(res["stderr"])}
+            files = suite.pysph_snapshots(outdir)
+            by_step = {int(Path(f).stem.rsplit("_", 1)[-1]): f for f in files}
+            out: dict[str, Any] = {}
+            for tend in ends:
+                want = window_steps(tend, spec["dt"])
+                missing = [k for k in want if k not in by_step]
+                if missing:  # a window whose outputs are not multiples of the output frequency
+                    out[repr(tend)] = {"missing_steps": missing}
+                    continue
+                states = [
+                    suite.pysph_state(suite.read_pysph_snapshot(outdir, by_step[k])[0])
+                    for k in want
+                ]
+                out[repr(tend)] = score(states, spec)
+    except Exception as exc:  # a peer failure must not stop the other runs
+        return {"status": "failed", "message": f"{type(exc).__name__}: {exc}"}
+    if any("missing_steps" in w for w in out.values()):
+        return {
+            "status": "failed",
+            "message": "PySPH wrote no output at some steps",
+            "windows": out,
+        }
     return {"status": "ok", "windows": out}
+
+
+def git_describe() -> str | None:
+    """The checkout's commit, marked -dirty when the tree has changes (the script among them)."""
+    try:
+        r = subprocess.run(
+            ["git", "describe", "--always", "--dirty"],
+            capture_output=True,
+            text=True,
+            cwd=Path(__file__).resolve().parent,
+        )
+    except OSError:
+        return None
+    if r.returncode != 0:
+        return None
+    return r.stdout.strip() or None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -111,6 +151,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--ends", type=float, nargs="+", default=[10.0, 15.0, 20.0])
     ap.add_argument("--pysph", default="/usr/bin/python3", help="interpreter with PySPH")
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (one thread each)")
+    ap.add_argument("--timeout", type=float, default=4 * 3600.0, help="seconds per run")
     ap.add_argument("--json", help="write the results here")
     ap.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -136,9 +177,9 @@ def main(argv: list[str] | None = None) -> int:
         code, scheme, nx, rates = task
         t0 = time.perf_counter()
         if code == "pysph":
-            rec = run_pysph(args.pysph, scheme, nx, args.tf, args.ends)
+            rec = run_pysph(args.pysph, scheme, nx, args.tf, args.ends, args.timeout)
         else:
-            rec = run_edacsph(scheme, nx, rates, args.tf, args.ends)
+            rec = run_edacsph(scheme, nx, rates, args.tf, args.ends, args.timeout)
         rec.update(code=code, scheme=scheme, nx=nx, rates=rates, wall=time.perf_counter() - t0)
         print(
             f"  done: {code} {scheme} nx={nx} {rates} ({rec['wall']:.0f} s, {rec['status']})",
@@ -172,8 +213,18 @@ def main(argv: list[str] | None = None) -> int:
                 spread = max(w["spread"] for w in r["windows"].values())
                 print(f"  {name:22s} {cells}   mean {mean:.5f}   spread <= {spread:.3f} U{ratio}")
     if args.json:
-        meta = dict(tf=args.tf, ends=args.ends, average=suite.CAVITY_AVERAGE, git=suite._git_rev())
-        Path(args.json).write_text(json.dumps({"meta": meta, "runs": runs}, indent=1))
+        meta = dict(
+            tf=args.tf,
+            ends=args.ends,
+            nx=args.nx,
+            schemes=args.schemes,
+            rates=args.rates,
+            average=suite.CAVITY_AVERAGE,
+            git=git_describe(),
+            pysph=why if have else None,
+        )
+        doc = suite._jsonable({"meta": meta, "runs": runs})
+        Path(args.json).write_text(json.dumps(doc, indent=1, allow_nan=False))
     return 0
 
 

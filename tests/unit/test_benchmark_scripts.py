@@ -35,16 +35,28 @@ def run(script: str, *args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
     return res
 
 
-def test_suite_and_chart_end_to_end(tmp_path: Path) -> None:
-    out = tmp_path / "r.json"
+@pytest.fixture(scope="module")
+def suite_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    """The suite on Taylor-Green (to t = 0.05) and the cavity (to t = 1), edac-tv, nx = 10."""
+    tmp = tmp_path_factory.mktemp("suite")
+    out = tmp / "r.json"
     run(
         "suite.py",
         *("--cases", "taylor_green", "cavity", "--schemes", "edac-tv", "--nx", "10"),
         *("--tf", "taylor_green=0.05", "cavity=1.0", "--repeat", "1", "--no-pysph"),
         *("--out", str(out)),
-        cwd=tmp_path,
+        cwd=tmp,
     )
-    data = json.loads(out.read_text())
+    return out, json.loads(out.read_text())
+
+
+def test_suite_and_chart_end_to_end(suite_run: tuple[Path, dict], tmp_path: Path) -> None:
+    sys.path.insert(0, str(BENCH))
+    try:
+        import suite
+    finally:
+        sys.path.remove(str(BENCH))
+    out, data = suite_run
     runs = data["runs"]
     assert {(r["case"], r["code"], r["status"]) for r in runs} == {
         ("taylor_green", "edacsph", "ok"),
@@ -55,7 +67,8 @@ def test_suite_and_chart_end_to_end(tmp_path: Path) -> None:
         lead = {"taylor_green": "l1_speed", "cavity": "rms"}[r["case"]]
         assert math.isfinite(r["errors"][lead]) and r["errors"][lead] > 0
     cav = next(r for r in runs if r["case"] == "cavity")
-    assert cav["errors"]["n_avg"] == 2.0  # outputs at t = 0.5 and 1.0 averaged
+    _, steps = suite.sample_steps(1.0, cav["dt"], **suite.CAVITY_AVERAGE)
+    assert cav["errors"]["n_avg"] == len(steps) and cav["averaged_steps"] == steps
     figs = tmp_path / "figs"
     run("chart.py", str(out), "--out-dir", str(figs), cwd=tmp_path)
     for case in ("taylor_green", "cavity"):
@@ -92,20 +105,29 @@ def test_bench_step_writes_its_table(tmp_path: Path) -> None:
     assert data["scheme"] == "edac-tv" and data["rows"]
 
 
-def test_cavity_windows_without_pysph(tmp_path: Path) -> None:
+def test_cavity_windows_score_the_suites_window(
+    suite_run: tuple[Path, dict], tmp_path: Path
+) -> None:
+    """Overlapping windows given out of order; the one ending at the suite's tf is the suite's."""
     out = tmp_path / "cw.json"
     res = run(
         "cavity_windows.py",
         *("--nx", "10", "--schemes", "edac-tv", "--rates", "16", "f64", "--tf", "1.0"),
-        *("--ends", "0.5", "1.0", "--pysph", NO_PYSPH, "--json", str(out)),
+        *("--ends", "1.0", "0.5", "--pysph", NO_PYSPH, "--json", str(out)),
         cwd=tmp_path,
     )
     assert "PySPH not run" in res.stdout
-    runs = json.loads(out.read_text())["runs"]
+    doc = json.loads(out.read_text())
+    runs = doc["runs"]
     assert sorted(r["rates"] for r in runs) == ["16", "f64"]
     for r in runs:
         assert r["status"] == "ok" and sorted(r["windows"]) == ["0.5", "1.0"]
         assert all(math.isfinite(w["rms"]) and w["rms"] > 0 for w in r["windows"].values())
+    cav = next(r for r in suite_run[1]["runs"] if r["case"] == "cavity")
+    rates16 = next(r for r in runs if r["rates"] == "16")
+    assert rates16["windows"]["1.0"]["rms"] == cav["errors"]["rms"]  # bitwise: same run, same steps
+    assert rates16["windows"]["0.5"]["rms"] != cav["errors"]["rms"]
+    assert doc["meta"]["pysph"] is None and doc["meta"]["nx"] == [10]
 
 
 @pytest.mark.parametrize(
