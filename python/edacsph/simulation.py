@@ -379,12 +379,18 @@ class Simulation:
         return path
 
     # -- the loop ------------------------------------------------------------------------------
-    def _check(self) -> None:
+    def _checked_properties(self) -> list[str]:
+        """The fluid properties the blow-up check scans: evolved ones and carried rates."""
+        names = self.scheme.evolved() + self.scheme.stored_rates(self.scene.dim)
+        return [p for p in dict.fromkeys(names) if p in self.scene.fluid]
+
+    def _check(self, props: list[str] | None = None) -> None:
         """Stop with a message naming step, time and quantity when the state is invalid: a
         non-finite evolved property or carried rate (the next step would use it, and a snapshot
-        would keep it), or a particle outside the box."""
-        names = self.scheme.evolved() + self.scheme.stored_rates(self.scene.dim)
-        props = [p for p in dict.fromkeys(names) if p in self.scene.fluid]
+        would keep it), or a particle outside the box. ``props``: _checked_properties(), which
+        run() finds once rather than every step."""
+        if props is None:
+            props = self._checked_properties()
         name, idx = self.system.first_non_finite(False, props)
         if idx >= 0:
             raise BlowUpError(
@@ -419,6 +425,7 @@ class Simulation:
         steps_done = 0
         progress = Progress(self.t, self.tf, n, quiet=self.quiet)
         stop: list[str] = []
+        checked = self._checked_properties()  # fixed for the run: found once
         restore = _install_stop_handlers(stop)
         try:
             while self.t < self.tf * (1 - 1e-12):
@@ -436,7 +443,7 @@ class Simulation:
                 self.step_count += 1
                 steps_done += 1
                 self.t = self.t + dt
-                self._check()
+                self._check(checked)
                 if self.step_count % self.pfreq == 0:
                     self.write()
                 progress.update(self.t, self.step_count)
