@@ -23,7 +23,6 @@ import json
 import math
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -66,10 +65,7 @@ def worker(scheme_name: str, nx: int, rates: str, tf: float, ends: list[float]) 
         sim.run()
         if sim.step_count != s:
             raise RuntimeError(f"the run stopped at step {sim.step_count}, short of {s}")
-        kept[s] = {
-            n: {k: pa[k].copy() for k in ("x", "y", "u", "v", "m", "rho")}
-            for n, pa in scene.arrays().items()
-        }
+        kept[s] = suite.scene_state(scene)
     return {repr(tend): score([kept[s] for s in steps], spec) for tend, steps in wanted.items()}
 
 
@@ -101,45 +97,15 @@ def run_pysph(
             if suite.json_line(res["stdout"], "PYSPH_RUN_JSON ") is None:
                 why = f"timed out after {timeout:g} s" if res["timed_out"] else ""
                 return {"status": "failed", "message": why or suite._tail(res["stderr"])}
-            files = suite.pysph_snapshots(outdir)
-            by_step = {int(Path(f).stem.rsplit("_", 1)[-1]): f for f in files}
-            out: dict[str, Any] = {}
-            for tend in ends:
-                want = window_steps(tend, spec["dt"])
-                missing = [k for k in want if k not in by_step]
-                if missing:  # a window whose outputs are not multiples of the output frequency
-                    out[repr(tend)] = {"missing_steps": missing}
-                    continue
-                states = [
-                    suite.pysph_state(suite.read_pysph_snapshot(outdir, by_step[k])[0])
-                    for k in want
-                ]
-                out[repr(tend)] = score(states, spec)
-    except Exception as exc:  # a peer failure must not stop the other runs
+            out = {
+                repr(tend): score(
+                    suite.pysph_states_at(outdir, window_steps(tend, spec["dt"])), spec
+                )
+                for tend in ends
+            }
+    except Exception as exc:  # a peer failure (a missing output among them) must not stop the rest
         return {"status": "failed", "message": f"{type(exc).__name__}: {exc}"}
-    if any("missing_steps" in w for w in out.values()):
-        return {
-            "status": "failed",
-            "message": "PySPH wrote no output at some steps",
-            "windows": out,
-        }
     return {"status": "ok", "windows": out}
-
-
-def git_describe() -> str | None:
-    """The checkout's commit, marked -dirty when the tree has changes (the script among them)."""
-    try:
-        r = subprocess.run(
-            ["git", "describe", "--always", "--dirty"],
-            capture_output=True,
-            text=True,
-            cwd=Path(__file__).resolve().parent,
-        )
-    except OSError:
-        return None
-    if r.returncode != 0:
-        return None
-    return r.stdout.strip() or None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -220,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
             schemes=args.schemes,
             rates=args.rates,
             average=suite.CAVITY_AVERAGE,
-            git=git_describe(),
+            git=suite._git_rev(),
             pysph=why if have else None,
         )
         doc = suite._jsonable({"meta": meta, "runs": runs})

@@ -120,6 +120,15 @@ def sample_steps(tf: float, dt: float, every: float, last: int) -> tuple[int, li
     return pfreq, steps[-last:]
 
 
+#: the fields the cavity's centreline profiles read, per particle array
+STATE_FIELDS = ("x", "y", "u", "v", "m", "rho")
+
+
+def scene_state(scene: Any) -> dict[str, dict[str, Any]]:
+    """A copy of an edacsph scene's ``STATE_FIELDS``, {array: {prop: values}}, for later scoring."""
+    return {n: {k: pa[k].copy() for k in STATE_FIELDS} for n, pa in scene.arrays().items()}
+
+
 def cavity_average_errors(states: list[dict[str, Any]], spec: dict[str, Any]) -> dict[str, float]:
     """Ghia errors of the mean centreline profiles over several states ({array: {prop: values}}),
     read with h = dx and the quintic kernel as the case's errors() does; ``spread`` is the largest
@@ -316,12 +325,7 @@ def worker(spec: dict[str, Any]) -> None:
         for s in samples:
             sim.max_steps = s
             sim.run()
-            states.append(
-                {
-                    n: {k: pa[k].copy() for k in ("x", "y", "u", "v", "m", "rho")}
-                    for n, pa in scene.arrays().items()
-                }
-            )
+            states.append(scene_state(scene))
         sim.max_steps = None
         info = sim.run()
         out["status"] = "ok"
@@ -487,12 +491,20 @@ def pysph_state(arrays: dict[str, Any]) -> dict[str, dict[str, Any]]:
     """PySPH's arrays as edacsph's {fluid, wall} fields (its wall arrays joined)."""
     import numpy as np
 
-    keys = ("x", "y", "u", "v", "m", "rho")
-    out = {"fluid": {k: arrays["fluid"][k] for k in keys}}
+    out = {"fluid": {k: arrays["fluid"][k] for k in STATE_FIELDS}}
     solids = [n for n in arrays if n != "fluid"]
     if solids:
-        out["wall"] = {k: np.concatenate([arrays[n][k] for n in solids]) for k in keys}
+        out["wall"] = {k: np.concatenate([arrays[n][k] for n in solids]) for k in STATE_FIELDS}
     return out
+
+
+def pysph_states_at(outdir: str, steps: list[int]) -> list[dict[str, dict[str, Any]]]:
+    """PySPH's states (as pysph_state gives them) at the given steps of the run in ``outdir``."""
+    by_step = {int(Path(f).stem.rsplit("_", 1)[-1]): f for f in pysph_snapshots(outdir)}
+    missing = [k for k in steps if k not in by_step]
+    if missing:
+        raise FileNotFoundError(f"PySPH wrote no output at steps {missing}")
+    return [pysph_state(read_pysph_snapshot(outdir, by_step[k])[0]) for k in steps]
 
 
 def pysph_errors(spec: dict[str, Any], arrays: dict[str, Any], t: float) -> dict[str, float]:
@@ -598,11 +610,7 @@ def run_pysph(
         if spec.get("average"):
             # exactly the steps edacsph averages (PySPH also wrote step 0 and earlier outputs)
             _, want = sample_steps(tf, spec["dt"], **CAVITY_AVERAGE)
-            by_step = {int(Path(f).stem.rsplit("_", 1)[-1]): f for f in pysph_snapshots(outdir)}
-            missing = [k for k in want if k not in by_step]
-            if missing:
-                raise FileNotFoundError(f"PySPH wrote no output at steps {missing}")
-            states = [pysph_state(read_pysph_snapshot(outdir, by_step[k])[0]) for k in want]
+            states = pysph_states_at(outdir, want)
             rec["errors"] = cavity_average_errors(states, spec)
             rec["averaged_steps"] = want
         rec["status"] = "ok"
@@ -983,9 +991,10 @@ def _progress(r: dict[str, Any]) -> None:
 
 
 def _git_rev() -> str | None:
+    """The checkout's short commit, with -dirty when the tree has uncommitted changes."""
     try:
         r = subprocess.run(
-            ["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
+            ["git", "-C", str(HERE), "describe", "--always", "--dirty"],
             capture_output=True,
             text=True,
             timeout=10,
