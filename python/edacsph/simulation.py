@@ -384,13 +384,11 @@ class Simulation:
         names = self.scheme.evolved() + self.scheme.stored_rates(self.scene.dim)
         return [p for p in dict.fromkeys(names) if p in self.scene.fluid]
 
-    def _check(self, props: list[str] | None = None) -> None:
+    def _check(self, props: list[str]) -> None:
         """Stop with a message naming step, time and quantity when the state is invalid: a
         non-finite evolved property or carried rate (the next step would use it, and a snapshot
         would keep it), or a particle outside the box. ``props``: _checked_properties(), which
         run() finds once rather than every step."""
-        if props is None:
-            props = self._checked_properties()
         name, idx = self.system.first_non_finite(False, props)
         if idx >= 0:
             raise BlowUpError(
