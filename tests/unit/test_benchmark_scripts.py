@@ -10,6 +10,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -20,6 +21,16 @@ if not BENCH.is_dir():
     pytest.skip(
         "benchmarks/ is not beside the tests (installed package only)", allow_module_level=True
     )
+
+
+def import_suite() -> Any:
+    """benchmarks/suite.py as a module (its helpers are what the scripts share)."""
+    sys.path.insert(0, str(BENCH))
+    try:
+        import suite
+    finally:
+        sys.path.remove(str(BENCH))
+    return suite
 
 
 def run(script: str, *args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
@@ -51,11 +62,7 @@ def suite_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
 
 
 def test_suite_and_chart_end_to_end(suite_run: tuple[Path, dict], tmp_path: Path) -> None:
-    sys.path.insert(0, str(BENCH))
-    try:
-        import suite
-    finally:
-        sys.path.remove(str(BENCH))
+    suite = import_suite()
     out, data = suite_run
     runs = data["runs"]
     assert {(r["case"], r["code"], r["status"]) for r in runs} == {
@@ -128,6 +135,18 @@ def test_cavity_windows_score_the_suites_window(
     assert rates16["windows"]["1.0"]["rms"] == cav["errors"]["rms"]  # bitwise: same run, same steps
     assert rates16["windows"]["0.5"]["rms"] != cav["errors"]["rms"]
     assert doc["meta"]["pysph"] is None and doc["meta"]["nx"] == [10]
+
+
+def test_pysph_states_at_names_the_missing_outputs(tmp_path: Path) -> None:
+    """The PySPH side of both cavity scorers: an output the window needs but PySPH did not write
+    fails with the steps named (checked before any file is read)."""
+    suite = import_suite()
+    for k in (0, 550, 1100):
+        (tmp_path / f"cavity_{k}.hdf5").write_bytes(b"")
+    with pytest.raises(FileNotFoundError, match=r"no output at steps \[1650, 2200\]"):
+        suite.pysph_states_at(str(tmp_path), [550, 1100, 1650, 2200])
+    with pytest.raises(FileNotFoundError, match="no PySPH snapshot"):
+        suite.pysph_states_at(str(tmp_path / "empty"), [550])
 
 
 @pytest.mark.parametrize(
