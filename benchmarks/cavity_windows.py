@@ -13,7 +13,10 @@ the JSON, and the other runs go on.
 
     python benchmarks/cavity_windows.py [--nx 25 50] [--schemes edac-tv tvf] [--rates 16 24 f64]
         [--tf 20] [--ends 10 15 20] [--pysph /usr/bin/python3] [--jobs 2] [--timeout S]
-        [--json out.json]
+        [--json out.json] [--record]
+
+``--json`` writes a benchmark record (``record.py``: date, machine, commit, command, software,
+then the runs); ``--record`` files it under benchmarks/results/ as well.
 """
 
 from __future__ import annotations
@@ -27,9 +30,9 @@ import sys
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
 from typing import Any
 
+import record  # benchmarks/record.py, beside this script
 import suite  # benchmarks/suite.py, beside this script
 
 #: edacsph's options for each --rates variant
@@ -118,7 +121,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--pysph", default="/usr/bin/python3", help="interpreter with PySPH")
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (one thread each)")
     ap.add_argument("--timeout", type=float, default=4 * 3600.0, help="seconds per run")
-    ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--json", help="write the record here")
+    ap.add_argument(
+        "--record", action="store_true", help="also file the record under benchmarks/results/"
+    )
     ap.add_argument("--worker", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:
@@ -128,6 +134,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if any(e > args.tf for e in args.ends):
         ap.error(f"--ends {args.ends} go beyond --tf {args.tf}")
+    head = record.header("cavity_windows", __file__, argv)
     have, why = suite.pysph_available(args.pysph)
     if not have:
         print(f"PySPH not run: {why}")
@@ -178,7 +185,7 @@ def main(argv: list[str] | None = None) -> int:
                 cells = "  ".join(f"{v:.5f}" for v in rms)
                 spread = max(w["spread"] for w in r["windows"].values())
                 print(f"  {name:22s} {cells}   mean {mean:.5f}   spread <= {spread:.3f} U{ratio}")
-    if args.json:
+    if args.json or args.record:
         meta = dict(
             tf=args.tf,
             ends=args.ends,
@@ -186,11 +193,15 @@ def main(argv: list[str] | None = None) -> int:
             schemes=args.schemes,
             rates=args.rates,
             average=suite.CAVITY_AVERAGE,
-            git=suite._git_rev(),
+            git=head["commit"],
             pysph=why if have else None,
         )
-        doc = suite._jsonable({"meta": meta, "runs": runs})
-        Path(args.json).write_text(json.dumps(doc, indent=1, allow_nan=False))
+        if have:
+            head["software"]["pysph"] = why
+        head["conditions"] = f"one thread per run, {args.jobs} run(s) at a time"
+        doc = suite._jsonable(dict(head, meta=meta, runs=runs))
+        for path in ([args.json] if args.json else []) + ([None] if args.record else []):
+            print(f"wrote {record.write(doc, path)}")
     return 0
 
 

@@ -1,11 +1,11 @@
-"""Speed-accuracy charts from a ``benchmarks/suite.py`` JSON file.
+"""Speed-accuracy charts from a ``benchmarks/suite.py`` record.
 
 Per case: error against run time on log-log axes, one panel per error measure, one line per
 scheme through its resolutions (labelled with nx); edacsph solid, its PySPH peer dashed in the
-same colour. Writes ``docs/figures/speed_accuracy_<case>.png`` and keeps a copy of the JSON it
-drew from next to them (``docs/figures/speed_accuracy.json``).
+same colour. Writes ``docs/figures/speed_accuracy_<case>.png``; without a file named, draws the
+newest suite record in benchmarks/results/ that holds a sweep (its ``summary``).
 
-    python benchmarks/chart.py results.json [--out-dir docs/figures] [--time wall|cpu]
+    python benchmarks/chart.py [results.json] [--out-dir docs/figures] [--time wall|cpu]
 """
 
 from __future__ import annotations
@@ -13,13 +13,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import shutil
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import record  # noqa: E402  (benchmarks/record.py, beside this script)
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -132,7 +132,7 @@ def chart_case(case: str, rows: list[dict], meta: dict, out: Path, time_key: str
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("json", help="the suite's output")
+    ap.add_argument("json", nargs="?", help="the suite's record (default: the newest filed one)")
     ap.add_argument("--out-dir", default=str(ROOT / "docs" / "figures"))
     ap.add_argument(
         "--time",
@@ -141,8 +141,15 @@ def main(argv: list[str] | None = None) -> int:
         help="x axis: wall time (default) or CPU time of the run",
     )
     args = ap.parse_args(argv)
-    src = Path(args.json)
-    doc = json.loads(src.read_text())
+    if args.json:
+        doc = json.loads(Path(args.json).read_text())
+    else:
+        sweeps = [r for r in record.load_all() if r["benchmark"] == "speed_accuracy"]
+        sweeps = [r for r in sweeps if r.get("summary")]
+        if not sweeps:
+            ap.error(f"no suite record with a summary in {record.RESULTS}")
+        doc = sweeps[-1]
+        print(f"drawing {doc['_file']}")
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rows = doc.get("summary", [])
@@ -154,10 +161,6 @@ def main(argv: list[str] | None = None) -> int:
         )
         if path:
             print(f"wrote {path}")
-    dest = out / "speed_accuracy.json"
-    if src.resolve() != dest.resolve():
-        shutil.copyfile(src, dest)
-        print(f"copied {src} to {dest}")
     return 0
 
 

@@ -2,7 +2,8 @@
 on disk (a default, restartable snapshot taken mid-run, and a compact view).
 
     python benchmarks/snapshot_size.py                 # the default table (markdown on stdout)
-    python benchmarks/snapshot_size.py --json out.json
+    python benchmarks/snapshot_size.py --json out.json   # and a benchmark record (record.py)
+    python benchmarks/snapshot_size.py --record          # the record into benchmarks/results/
 
 A snapshot's size depends on how noisy the fields are, so each run goes well past its start
 (lattice fields at t = 0 compress far better than any later snapshot).
@@ -11,11 +12,11 @@ A snapshot's size depends on how noisy the fields are, so each run goes well pas
 from __future__ import annotations
 
 import argparse
-import json
 import tempfile
 from pathlib import Path
 
 import h5py
+import record  # benchmarks/record.py, beside this script
 
 import edacsph
 from edacsph import cases
@@ -64,10 +65,14 @@ def measure(case: str, nx: int, tf: float, scheme: str) -> dict:
     return out
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--json", type=Path, help="also write the results here")
-    args = ap.parse_args()
+    ap.add_argument("--json", type=Path, help="also write the results here, as a record")
+    ap.add_argument(
+        "--record", action="store_true", help="also file the record under benchmarks/results/"
+    )
+    args = ap.parse_args(argv)
+    head = record.header("snapshot_size", __file__, argv)
     rows = [measure(*r[:3], s) for r in RUNS for s in r[3]]
     print("| case | nx | scheme | particles | memory B/p | snapshot B/p | u,v,p float32 B/p |")
     print("|---|---|---|---|---|---|---|")
@@ -77,8 +82,9 @@ def main() -> None:
             f"{r['memory_B_per_particle']:.0f} | {r['snapshot_B_per_particle']:.1f} | "
             f"{r['view_B_per_particle']:.1f} |"
         )
-    if args.json:
-        args.json.write_text(json.dumps(rows, indent=1))
+    doc = dict(head, data=rows)
+    for path in ([args.json] if args.json else []) + ([None] if args.record else []):
+        print(f"wrote {record.write(doc, path)}")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Stability map: every scheme on every case at hard settings, with measured indicators.
 
-    python benchmarks/stability_map.py [--nx 32] [--out docs/figures/stability_map]
+    python benchmarks/stability_map.py [--nx 32] [--out RECORD.json] [--figure PNG]
 
 Runs (each in its own process, with a time limit):
   Taylor-Green to t = 5 at Re = 100 and Re = 1000 on a perturbed lattice (perturb = 0.1 dx),
@@ -15,18 +15,20 @@ Indicators, all at the end of the run (or the last good step):
                  (cavity: final KE over that of the fluid moving at the lid speed)
   flags          clumping (min_dist < 0.3), voids (void_frac grew by > 0.1), p noise (> 0.1),
                  flow lost (energy_drift > 0.5)
-Writes OUT.csv, OUT.md and OUT.png.
+Writes a benchmark record (``record.py``; by default into benchmarks/results/, where
+``render.py`` tables it) and the figure (default docs/figures/stability_map.png).
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+import record  # benchmarks/record.py, beside this script
 
 # (column label, scheme name, options): plain WCSPH with no artificial viscosity shows the tensile
 # instability; the confined-flow schemes are forced onto the free surface to measure their failure
@@ -132,7 +134,7 @@ def run_one(case, scheme, extra, make, tf, nx, timeout):
     return json.loads(p.stdout.strip().splitlines()[-1]), time.time() - t0
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
@@ -144,32 +146,40 @@ def main() -> None:
         default=[c[0] for c in SCHEMES],
         help="column labels to run: " + ", ".join(c[0] for c in SCHEMES),
     )
-    ap.add_argument("--out", default="docs/figures/stability_map")
+    ap.add_argument("--out", help="record to write (default: benchmarks/results/...)")
+    ap.add_argument("--figure", default="docs/figures/stability_map.png", help="PNG to draw")
     ap.add_argument(
-        "--replot", metavar="CSV", help="only redraw the figure (next to CSV) from a CSV it wrote"
+        "--replot",
+        metavar="RECORD",
+        help="only redraw the figure from a record this script wrote",
     )
     ap.add_argument(
         "--update",
         metavar="RUN",
         nargs="+",
         help="re-run only the runs whose label contains one of these strings (for --schemes) and "
-        "replace their rows in the existing OUT.csv, .md and .png",
+        "write a new record: the newest filed one with those rows replaced",
     )
-    args = ap.parse_args()
-    for flag, path in (("--replot", args.replot), ("--update", args.update and f"{args.out}.csv")):
-        if path and not Path(path).is_file():
-            ap.error(f"{flag}: no table {path} (write one with a full run first)")
+    args = ap.parse_args(argv)
     if args.replot:
-        with open(args.replot, newline="") as fh:
-            rows = [_typed(r) for r in csv.DictReader(fh)]
-        present = list(dict.fromkeys(r["scheme"] for r in rows))
-        _figure(rows, present, Path(args.replot).with_suffix(".png"))
+        if not Path(args.replot).is_file():
+            ap.error(f"--replot: no record {args.replot}")
+        rows = json.loads(Path(args.replot).read_text())["rows"]
+        _figure(rows, list(dict.fromkeys(r["scheme"] for r in rows)), Path(args.figure))
         return
-    out = Path(args.out)
     old: list[dict] = []
+    head = record.header("stability_map", __file__, argv)
     if args.update:
-        with open(out.with_suffix(".csv"), newline="") as fh:
-            old = [_typed(r) for r in csv.DictReader(fh)]
+        filed = [r for r in record.load_all() if r["benchmark"] == "stability_map"]
+        if not filed:
+            ap.error(
+                f"--update: no stability_map record in {record.RESULTS} (run a full map first)"
+            )
+        nx = filed[-1].get("settings", {}).get("nx")
+        if nx != args.nx:
+            ap.error(f"--update: {filed[-1]['_file']} was made at --nx {nx}, not {args.nx}")
+        old = filed[-1]["rows"]
+        head["source"] = f"{filed[-1]['_file']} with the --update rows re-run"
     new = {}
     for case, label, make, tf in RUNS:
         if args.update and not any(u in label for u in args.update):
@@ -184,7 +194,6 @@ def main() -> None:
         args.schemes = list(dict.fromkeys(r["scheme"] for r in rows))
     else:
         rows = list(new.values())
-    out.parent.mkdir(parents=True, exist_ok=True)
     keys = [
         "run",
         "scheme",
@@ -201,54 +210,11 @@ def main() -> None:
         "wall_s",
         "detail",
     ]
-    with open(out.with_suffix(".csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
-
-    def fmt(v):
-        return f"{v:.3g}" if isinstance(v, float) else ("" if v is None else str(v))
-
-    lines = [
-        f"Stability map (nx = {args.nx}; command: python benchmarks/stability_map.py --nx {args.nx})",
-        "",
-        *(
-            [
-                "Re-run since (`--update`), with the code of that time: "
-                + ", ".join(f"{r} / {c}" for r, c in new)
-                + ".",
-                "",
-            ]
-            if args.update
-            else []
-        ),
-        "| run | scheme | status | flags | p noise | min dist/dx | void frac (initial) | energy drift "
-        "| KE max/initial (cavity: KE/KE_lid) | t end | detail |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for r in rows:
-        lines.append(
-            f"| {r['run']} | {r['scheme']} | {r['status']} | {r.get('flags', '')} | "
-            f"{fmt(r.get('p_noise'))} | "
-            f"{fmt(r.get('min_dist'))} | {fmt(r.get('void_frac'))} ({fmt(r.get('void_frac0'))}) | "
-            f"{fmt(r.get('energy_drift'))} | {fmt(r.get('ke_ratio'))} | {fmt(r.get('t_end'))} | "
-            f"{r.get('detail', '').replace('|', '/')} |"
-        )
-    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
-    _figure(rows, args.schemes, out.with_suffix(".png"))
-
-
-def _typed(row: dict) -> dict:
-    """A CSV row back to numbers where it holds numbers (empty cells dropped)."""
-    out = {}
-    for k, v in row.items():
-        if v in ("", None):
-            continue
-        try:
-            out[k] = float(v) if k not in ("run", "scheme", "status", "flags", "detail") else v
-        except ValueError:
-            out[k] = v
-    return out
+    rows = [{k: r[k] for k in keys if r.get(k) not in (None, "")} for r in rows]
+    doc = dict(head, conditions="one process a run", settings=dict(nx=args.nx), rows=rows)
+    print(f"wrote {record.write(doc, args.out)}")
+    Path(args.figure).parent.mkdir(parents=True, exist_ok=True)
+    _figure(rows, args.schemes, Path(args.figure))
 
 
 def _figure(rows, schemes, path):

@@ -17,7 +17,9 @@ the scheme; the one-snapshot errors are kept as ``rms_last``/``max_last``.
 
 --schemes, --nx and --tf take bare values (for every case) and CASE=V1,V2 tokens (for one case).
 Cases or schemes missing from this edacsph (``cavity``, ``tvf`` on older versions) are skipped
-with a note. See benchmarks/README.md.
+with a note. The JSON written (``--out``) is a benchmark record (``record.py``: date, machine,
+commit, command, software, then the runs); ``--record`` also files it under benchmarks/results/.
+See benchmarks/README.md.
 """
 
 from __future__ import annotations
@@ -37,6 +39,8 @@ import tempfile
 import time
 from pathlib import Path
 from typing import Any
+
+import record  # benchmarks/record.py, beside this script
 
 HERE = Path(__file__).resolve().parent
 PYSPH_DRIVER = HERE / "pysph_run.py"
@@ -823,6 +827,11 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--timeout", type=float, default=1800.0, help="seconds per run")
     ap.add_argument("--keep-pysph-output", metavar="DIR", help="copy PySPH's snapshots here")
     ap.add_argument("--out", default="results.json", help="JSON file to write")
+    ap.add_argument(
+        "--record",
+        action="store_true",
+        help="also write the record into benchmarks/results/ (for render.py)",
+    )
     ap.add_argument("--_worker", help=argparse.SUPPRESS)
     return ap
 
@@ -896,15 +905,16 @@ def main(argv: list[str] | None = None) -> int:
             for nx in nxs[c]:
                 plan.append((c, s, nx, tfs[c][0]))
 
+    head = record.header("speed_accuracy", __file__, argv, pysph=pysph_version)
     meta = dict(
         date=_dt.datetime.now().isoformat(timespec="seconds"),
-        command="python benchmarks/suite.py " + " ".join(sys.argv[1:] if argv is None else argv),
+        command=head["command"],
         host=platform.node(),
         machine=platform.machine(),
         cpu_count=os.cpu_count(),
         python=sys.version.split()[0],
         edacsph=getattr(edacsph, "__version__", "?"),
-        edacsph_git=_git_rev(),
+        edacsph_git=head["commit"],
         pysph=pysph_version,
         threads=args.threads,
         repeat=args.repeat,
@@ -954,23 +964,27 @@ def main(argv: list[str] | None = None) -> int:
                 r.update(rep=rep, loadavg=load)
                 runs.append(r)
                 _progress(r)
-            _write(args.out, meta, runs, notes, partial=True)
+            _write(args.out, head, meta, runs, notes, partial=True)
     meta["loadavg_end"] = list(os.getloadavg())
     meta["suite_wall"] = time.perf_counter() - t_start
-    rows = _write(args.out, meta, runs, notes, partial=False)
+    head["conditions"] = (
+        f"{args.threads} thread(s) each, load average {meta['loadavg_start'][0]:.1f} at the start, "
+        f"{meta['loadavg_end'][0]:.1f} at the end"
+    )
+    rows = _write(args.out, head, meta, runs, notes, partial=False)
+    if args.record:
+        print(f"recorded {record.write(json.loads(Path(args.out).read_text()))}")
     print()
     print(table(rows))
     print(f"\nwrote {args.out} ({len(runs)} runs in {meta['suite_wall']:.0f} s)")
     return 0
 
 
-def _write(path: str, meta: dict, runs: list, notes: list, partial: bool) -> list:
+def _write(path: str, head: dict, meta: dict, runs: list, notes: list, partial: bool) -> list:
+    """The record so far (``partial``: the sweep is still running) written to ``path``."""
     rows = summarise(runs)
-    doc = dict(meta=dict(meta, partial=partial), notes=notes, summary=rows, runs=runs)
-    tmp = f"{path}.tmp"
-    with open(tmp, "w") as f:
-        json.dump(_jsonable(doc), f, indent=1)
-    os.replace(tmp, path)
+    doc = dict(head, meta=dict(meta, partial=partial), notes=notes, summary=rows, runs=runs)
+    record.write(_jsonable(doc), path)
     return rows
 
 
@@ -992,16 +1006,7 @@ def _progress(r: dict[str, Any]) -> None:
 
 def _git_rev() -> str | None:
     """The checkout's short commit, with -dirty when the tree has uncommitted changes."""
-    try:
-        r = subprocess.run(
-            ["git", "-C", str(HERE), "describe", "--always", "--dirty"],
-            capture_output=True,
-            text=True,
-            timeout=10,
-        )
-        return r.stdout.strip() or None
-    except OSError:
-        return None
+    return record.git_commit()
 
 
 if __name__ == "__main__":

@@ -3,14 +3,18 @@
 For each run directory (written by ``edacsph run cavity ...``): the centreline profiles averaged
 over the last ``--last`` snapshots, their errors at Ghia's interior points (flagged entries left
 out), the spread of u and v over those snapshots, and a PNG of the final snapshot's centrelines.
-Prints one Markdown table row per run, in the layout of ``docs/figures/cavity_re1000.md``.
+Prints one Markdown table row per run; ``--record`` also writes them as a benchmark record
+(``benchmarks/record.py``, benchmark ``cavity_ghia``) into benchmarks/results/, for
+``benchmarks/render.py``.
 
     python docs/make_cavity_figures.py RUN_DIR [RUN_DIR ...] [--last 5] [--figures docs/figures]
+        [--record] [--command "the edacsph run command that made the runs"]
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from edacsph.analysis.cavity import average_profiles, ghia_errors, plot_centrelines
@@ -22,7 +26,10 @@ def main() -> None:
     ap.add_argument("runs", nargs="+", help="run directories")
     ap.add_argument("--last", type=int, default=5, help="snapshots averaged (default 5)")
     ap.add_argument("--figures", default=None, help="write cavity_re<Re>_nx<nx>_<scheme>.png here")
+    ap.add_argument("--record", action="store_true", help="file the rows under benchmarks/results/")
+    ap.add_argument("--command", default="", help="with --record: how the runs were made")
     args = ap.parse_args()
+    rows = []
     if args.figures:
         Path(args.figures).mkdir(parents=True, exist_ok=True)
     print("| scheme | u max | u RMS | v max | v RMS | max | RMS | spread | t averaged |")
@@ -42,11 +49,24 @@ def main() -> None:
             f"{err['v_rms']:.4f} | {err['max']:.4f} | {err['rms']:.4f} | {prof['spread']:.3f} | "
             f"{times[0]:.1f} ... {times[-1]:.1f} |"
         )
+        rows.append(dict(re=re, nx=nx, tf=round(float(snap["t"]), 6), scheme=snap["scheme"]))
+        rows[-1].update({k: round(err[k], 4) for k in ("u_max", "u_rms", "v_max", "v_rms")})
+        rows[-1].update(max=round(err["max"], 4), rms=round(err["rms"], 4))
+        rows[-1]["spread"] = round(prof["spread"], 3)
         if args.figures:
             final = average_profiles(run, 1)
             name = f"cavity_re{re:g}_nx{nx}_{snap['scheme']}.png"
             title = f"cavity Re = {re:g}, nx = {nx}, {snap['scheme']}, t = {float(snap['t']):.3g}"
             plot_centrelines(final, Path(args.figures) / name, re, title=title)
+    if args.record:
+        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+        import record
+
+        head = record.header("cavity_ghia", "make_cavity_figures.py")
+        head["command"] = " && ".join(
+            c for c in (args.command, "python docs/" + head["command"].split("/", 1)[1]) if c
+        )
+        print(f"wrote {record.write(dict(head, table=rows))}")
 
 
 if __name__ == "__main__":

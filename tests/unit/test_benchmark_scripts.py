@@ -81,7 +81,7 @@ def test_suite_and_chart_end_to_end(suite_run: tuple[Path, dict], tmp_path: Path
     for case in ("taylor_green", "cavity"):
         png = figs / f"speed_accuracy_{case}.png"
         assert png.stat().st_size > 1000 and png.read_bytes()[:4] == b"\x89PNG"
-    assert json.loads((figs / "speed_accuracy.json").read_text()) == data
+    assert data["benchmark"] == "speed_accuracy" and data["command"].startswith("python bench")
 
 
 def test_suite_says_when_pysph_is_missing(tmp_path: Path) -> None:

@@ -1,0 +1,429 @@
+"""Render the benchmark records (``benchmarks/results/*.json``) as Markdown, one table per benchmark.
+
+    python benchmarks/render.py            # rewrites benchmarks/results/README.md
+    python benchmarks/render.py --check    # exit 1 if README.md is not what the records give
+
+Each row of a table is one row of one record, led by the record's date and commit; below the
+table, each record's machine, software and exact command. A record gives its rows as ``table``
+or, for the scripts' own JSON layouts, the rows are derived here from what it holds (the suite's
+``summary``, ``bench_step.py --json`` output under ``data``, ...). The test suite checks that the
+committed README.md is up to date (``tests/unit/test_benchmark_records.py``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import record
+
+OUT = record.RESULTS / "README.md"
+
+Row = dict[str, Any]
+
+#: benchmark -> (title, one paragraph on what it measures and how to read it, columns)
+BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
+    "speed_accuracy": (
+        "Speed and accuracy against PySPH (`suite.py`)",
+        "Each case, scheme and resolution run by edacsph and by PySPH's matching example at the "
+        "same settings, alternately. Throughput is fluid particles x steps per second of the time "
+        "loop; the ratio is edacsph's over PySPH's (median of neighbouring pairs; in brackets from "
+        "CPU time). Error ratio: edacsph's error over PySPH's at the same nx, by the case's own "
+        "measure (below 1: edacsph more accurate).",
+        [
+            ("case", "case"),
+            ("t", "t"),
+            ("scheme", "edacsph scheme"),
+            ("peer", "PySPH run"),
+            ("nx", "nx"),
+            ("n", "fluid N"),
+            ("threads", "threads"),
+            ("pairs", "pairs"),
+            ("edacsph_mps", "edacsph M p-steps/s"),
+            ("pysph_mps", "PySPH M p-steps/s"),
+            ("ratio", "throughput ratio"),
+            ("ratio_cpu", "(CPU)"),
+            ("ratio_pairs", "pair ratios"),
+            ("metric", "error"),
+            ("error_edacsph", "edacsph"),
+            ("error_pysph", "PySPH"),
+            ("error_ratio", "error ratio"),
+        ],
+    ),
+    "cavity_windows": (
+        "Cavity score over averaging windows (`cavity_windows.py`)",
+        "Lid-driven cavity, Re = 100, one run per code and variant to the last window's end, "
+        "scored against Ghia et al. (RMS over U) on centreline profiles averaged over the five "
+        "outputs 0.5 apart that end at each t. edacsph with its carried rates at 16 bits (the "
+        "default), 24 bits and float64: round-off variants of one method. The spread of the score "
+        "between windows and variants is how far a single window's ratio can be trusted.",
+        [
+            ("scheme", "scheme"),
+            ("nx", "nx"),
+            ("code", "code"),
+            ("rates", "carried rates"),
+            ("windows", "RMS per window (t = ...)"),
+            ("mean", "mean RMS"),
+            ("ratio", "x PySPH"),
+            ("spread", "max spread / U"),
+            ("wall_s", "wall s"),
+        ],
+    ),
+    "cavity_ghia": (
+        "Lid-driven cavity against Ghia et al. (`docs/make_cavity_figures.py`)",
+        "|SPH - Ghia| / U at the tabulated interior points of the centrelines, the profiles "
+        "averaged over the last five snapshots; spread: the largest change of u or v over those "
+        "snapshots, over U (how steady the flow still is). One thread per run.",
+        [
+            ("re", "Re"),
+            ("nx", "nx"),
+            ("tf", "t"),
+            ("scheme", "scheme"),
+            ("u_max", "u max"),
+            ("u_rms", "u RMS"),
+            ("v_max", "v max"),
+            ("v_rms", "v RMS"),
+            ("max", "max"),
+            ("rms", "RMS"),
+            ("spread", "spread"),
+            ("wall_s", "wall s"),
+        ],
+    ),
+    "stability_map": (
+        "Stability map (`stability_map.py`)",
+        "Every scheme on every case at hard settings, indicators at the end of the run (or the "
+        "last good step): p noise (RMS of p minus its Shepard-smoothed value, over rho0 U^2), "
+        "the smallest particle distance over dx, the fraction of particles with under half the "
+        "lattice's neighbours (initial value in brackets), Taylor-Green's energy drift against "
+        "the exact decay, kinetic energy max over initial (cavity: over the lid's). Flags: "
+        "clumping (min distance < 0.3 dx), voids (void fraction up by > 0.1), p noise (> 0.1), "
+        "flow lost (drift > 0.5). Figure: `docs/figures/stability_map.png`.",
+        [
+            ("run", "run"),
+            ("scheme", "scheme"),
+            ("status", "status"),
+            ("flags", "flags"),
+            ("p_noise", "p noise"),
+            ("min_dist", "min dist/dx"),
+            ("void_frac", "void frac"),
+            ("void_frac0", "(initial)"),
+            ("energy_drift", "energy drift"),
+            ("ke_ratio", "KE ratio"),
+            ("t_end", "t end"),
+            ("wall_s", "wall s"),
+            ("detail", "detail"),
+        ],
+    ),
+    "snapshot_size": (
+        "Snapshot and memory size (`snapshot_size.py`)",
+        "Bytes per particle (walls included) of a default, restartable snapshot taken mid-run, of "
+        "the same state written as `--fields u,v,p --float32`, and of the particle columns in "
+        "memory.",
+        [
+            ("case", "case"),
+            ("nx", "nx"),
+            ("t", "t"),
+            ("scheme", "scheme"),
+            ("particles", "particles"),
+            ("snapshot_B_per_particle", "snapshot B/p"),
+            ("view_B_per_particle", "u,v,p float32 B/p"),
+            ("memory_B_per_particle", "memory B/p"),
+        ],
+    ),
+    "bench_step": (
+        "Step throughput (`bench_step.py`)",
+        "Taylor-Green, edac-tv, quintic kernel, h = dx: wall time of a step per particle, median "
+        "of timed blocks, 1 and then 2 threads in one process.",
+        [
+            ("n", "N"),
+            ("threads", "threads"),
+            ("ns_per_particle_step", "ns / particle-step"),
+            ("mps", "M p-steps/s"),
+            ("speedup", "speed-up over 1 thread"),
+        ],
+    ),
+    "bench_step_scaling": (
+        "Two-thread speed-up (`bench_step.py --scaling`)",
+        "Taylor-Green, edac-tv: 1-thread over 2-thread step time, each thread count in a fresh "
+        "process, medians over rounds (quartiles in brackets). Controls from the same rounds: "
+        "`tv_rates` alone (a loop with no serial part), two concurrent 1-thread processes over "
+        "one (what the host gives two independent jobs), PySPH's own Taylor-Green EDAC on 1 and "
+        "2 threads; CPU time of 2 threads over 1 for the same steps; the share of CPU time the "
+        "hypervisor took during the 2-thread runs (steal). On a shared host the rounds scatter: "
+        "read the step's figure against its controls.",
+        [
+            ("n", "N"),
+            ("rounds", "rounds"),
+            ("work", "p-steps per block"),
+            ("step", "step"),
+            ("tv_rates", "`tv_rates` alone"),
+            ("two_processes", "two processes"),
+            ("pysph", "PySPH's step"),
+            ("cpu_ratio", "CPU time 2T/1T"),
+            ("steal", "steal (2T, median)"),
+        ],
+    ),
+    "build_and_tests": (
+        "Build and test-suite time",
+        "Wall time of a fresh `pip install .` into an empty virtual environment (dependencies "
+        "downloaded, the C++ module compiled) and of the default test suite (`pytest`).",
+        [("what", "what"), ("wall_s", "wall s"), ("note", "note")],
+    ),
+}
+
+
+def _quartiles(v: list[float]) -> str:
+    if not v:
+        return ""
+    if len(v) < 3:
+        return f"{statistics.median(v):.2f}"
+    q = statistics.quantiles(v, n=4)
+    return f"{statistics.median(v):.2f} ({q[0]:.2f}-{q[2]:.2f})"
+
+
+def _suite_rows(rec: dict[str, Any]) -> list[Row]:
+    rows = []
+    for s in rec.get("summary", []):
+        e, p = s.get("edacsph", {}), s.get("pysph") or {}
+        m = s.get("metric")
+        tf = next((r.get("tf") for r in rec.get("runs", []) if r.get("case") == s["case"]), None)
+        rows.append(
+            dict(
+                case=s["case"],
+                t=tf,
+                scheme=s["scheme"],
+                peer=p.get("peer"),
+                nx=s["nx"],
+                n=e.get("n_fluid"),
+                threads=rec.get("meta", {}).get("threads"),
+                pairs=min(e.get("ok") or 0, p.get("ok") or 0) or None,
+                edacsph_mps=_scaled(e.get("particle_steps_per_second"), 1e-6),
+                pysph_mps=_scaled(p.get("particle_steps_per_second"), 1e-6),
+                ratio=s.get("throughput_ratio"),
+                ratio_cpu=s.get("throughput_ratio_cpu"),
+                metric=m,
+                error_edacsph=e.get("errors", {}).get(m),
+                error_pysph=p.get("errors", {}).get(m),
+                error_ratio=(s.get("error_ratio") or {}).get(m),
+            )
+        )
+    return rows
+
+
+def _scaled(v: float | None, k: float) -> float | None:
+    return None if v is None else v * k
+
+
+def _windows_rows(rec: dict[str, Any]) -> list[Row]:
+    runs = rec.get("runs", [])
+    rows = []
+    for r in runs:
+        row: Row = dict(scheme=r["scheme"], nx=r["nx"], code=r["code"], rates=r.get("rates"))
+        if r.get("status") != "ok":
+            row["windows"] = f"{r.get('status')}: {r.get('message', '')}"
+            rows.append(row)
+            continue
+        rms = [r["windows"][k]["rms"] for k in r["windows"]]
+        peer = next(
+            (
+                q
+                for q in runs
+                if q["code"] == "pysph"
+                and q["scheme"] == r["scheme"]
+                and q["nx"] == r["nx"]
+                and q.get("status") == "ok"
+            ),
+            None,
+        )
+        mean = statistics.mean(rms)
+        row.update(
+            windows=", ".join(
+                f"{k.rstrip('0').rstrip('.') if '.' in k else k}: {v:.5f}"
+                for k, v in zip(r["windows"], rms, strict=True)
+            ),
+            mean=round(mean, 5),
+            ratio=(mean / statistics.mean(w["rms"] for w in peer["windows"].values()))
+            if peer is not None and peer is not r
+            else None,
+            spread=max(w["spread"] for w in r["windows"].values()),
+            wall_s=round(r["wall"]) if r.get("wall") is not None else None,
+        )
+        rows.append(row)
+    order = {"pysph": 0, "edacsph": 1}
+    return sorted(rows, key=lambda x: (x["scheme"], x["nx"], order[x["code"]], x["rates"] or ""))
+
+
+def _bench_step_rows(rec: dict[str, Any]) -> list[Row]:
+    data = rec.get("data", {})
+    rows = []
+    base: dict[int, float] = {}
+    for r in data.get("rows", []):
+        if r["threads"] == 1:
+            base[r["nx"]] = r["seconds_per_step"]
+    for r in data.get("rows", []):
+        b = base.get(r["nx"])
+        rows.append(
+            dict(
+                n=r["n"],
+                threads=r["threads"],
+                ns_per_particle_step=r["ns_per_particle_step"],
+                mps=r["mparticle_steps_per_s"],
+                speedup=b / r["seconds_per_step"] if b and r["threads"] != 1 else None,
+            )
+        )
+    return rows
+
+
+def _scaling_rows(rec: dict[str, Any]) -> list[Row]:
+    rows = []
+    for r in rec.get("data", {}).get("scaling", []):
+        rows.append(
+            dict(
+                n=r["n"],
+                rounds=r.get("rounds"),
+                step=_quartiles(r["step_speedup"]),
+                tv_rates=f"{statistics.median(r['tv_rates_speedup']):.2f}",
+                two_processes=f"{statistics.median(r['two_process_throughput']):.2f}",
+                pysph=_quartiles(r.get("pysph_step_speedup", [])) or None,
+                cpu_ratio=statistics.median(r["cpu_time_ratio"])
+                if r.get("cpu_time_ratio")
+                else None,
+                steal=f"{100 * statistics.median(r['steal_two_threads']):.2f} %"
+                if r.get("steal_two_threads")
+                else None,
+            )
+        )
+    return rows
+
+
+def _snapshot_rows(rec: dict[str, Any]) -> list[Row]:
+    return [
+        {k: r.get(k) for k, _ in BENCHMARKS["snapshot_size"][2]}
+        for r in rec.get("data", rec.get("rows", []))
+    ]
+
+
+def _stability_rows(rec: dict[str, Any]) -> list[Row]:
+    return list(rec.get("rows", []))
+
+
+#: how rows are found in a record that has no ``table``
+DERIVE: dict[str, Callable[[dict[str, Any]], list[Row]]] = {
+    "speed_accuracy": _suite_rows,
+    "cavity_windows": _windows_rows,
+    "bench_step": _bench_step_rows,
+    "bench_step_scaling": _scaling_rows,
+    "snapshot_size": _snapshot_rows,
+    "stability_map": _stability_rows,
+}
+
+
+def rows_of(rec: dict[str, Any]) -> list[Row]:
+    """The table rows of one record."""
+    if "table" in rec:
+        return list(rec["table"])
+    derive = DERIVE.get(rec["benchmark"])
+    if derive is None:
+        raise ValueError(f"{rec.get('_file')}: no 'table' and no way to derive one")
+    return derive(rec)
+
+
+def cell(v: Any) -> str:
+    """A value as a table cell: floats to 3 significant digits (whole from 1000), None empty."""
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float) and abs(v) >= 1000:
+        v = round(v)
+    if isinstance(v, float):
+        return f"{v:.3g}"
+    if isinstance(v, int):
+        return f"{v:,}" if abs(v) >= 10000 else str(v)
+    return str(v).replace("|", "/").replace("\n", " ")
+
+
+def _machine(m: dict[str, Any]) -> str:
+    mem = f", {m['memory_gb']:g} GB" if m.get("memory_gb") else ""
+    return f"{m.get('cpu')}, {m.get('cores')} cores{mem}, {m.get('os')}"
+
+
+def _software(s: dict[str, Any]) -> str:
+    return ", ".join(f"{k} {v}" for k, v in s.items() if v is not None)
+
+
+def render(records: list[dict[str, Any]]) -> str:
+    """The Markdown of every record: one section and one table per benchmark."""
+    by: dict[str, list[dict[str, Any]]] = {}
+    for rec in records:
+        by.setdefault(rec["benchmark"], []).append(rec)
+    unknown = sorted(set(by) - set(BENCHMARKS))
+    if unknown:
+        raise ValueError(f"records of unknown benchmarks {unknown}: add them to render.BENCHMARKS")
+    out = [
+        "# Benchmark results",
+        "",
+        "Generated by `python benchmarks/render.py` from the records in this directory (one JSON "
+        "file per run: date, machine, commit, command, software, figures); do not edit by hand. "
+        "How to run each benchmark: [../README.md](../README.md). Each table's rows lead with the "
+        "date (UTC) and commit of the run; the records below it give the machine and the exact "
+        "command.",
+        "",
+    ]
+    for name, (title, what, columns) in BENCHMARKS.items():
+        recs = by.get(name)
+        if not recs:
+            continue
+        table = [(i, r) for i, rec in enumerate(recs, 1) for r in rows_of(rec)]
+        keys = [k for k, _ in columns if any(r.get(k) is not None for _, r in table)]
+        extra = [k for _, r in table for k in r if k not in dict(columns)]
+        keys += list(dict.fromkeys(extra))
+        heads = dict(columns)
+        out += [f"## {title}", "", what, ""]
+        out.append("| record | date | commit | " + " | ".join(heads.get(k, k) for k in keys) + " |")
+        out.append("|---" * (len(keys) + 3) + "|")
+        for i, r in table:
+            rec = recs[i - 1]
+            lead = [str(i), rec["date"][:10], f"`{rec.get('commit') or '?'}`"]
+            out.append("| " + " | ".join(lead + [cell(r.get(k)) for k in keys]) + " |")
+        out += ["", "Records:", ""]
+        for i, rec in enumerate(recs, 1):
+            line = (
+                f"{i}. [{rec['_file']}]({rec['_file']}), {rec['date']}, commit "
+                f"`{rec.get('commit') or '?'}`; {_machine(rec.get('machine', {}))}; "
+                f"{_software(rec.get('software', {}))}"
+            )
+            if rec.get("conditions"):
+                line += f"; {rec['conditions']}"
+            out.append(line)
+            if rec.get("source"):
+                out.append(f"   Source: {rec['source']}")
+            out.append(f"   `{rec['command']}`")
+        out.append("")
+    return "\n".join(out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--check", action="store_true", help="only check README.md is up to date")
+    ap.add_argument("--dir", default=str(record.RESULTS), help="the records' directory")
+    args = ap.parse_args(argv)
+    directory = Path(args.dir)
+    text = render(record.load_all(directory))
+    dest = directory / "README.md"
+    if args.check:
+        if not dest.is_file() or dest.read_text() != text:
+            print(f"{dest} is out of date: run python benchmarks/render.py", file=sys.stderr)
+            return 1
+        return 0
+    dest.write_text(text)
+    print(f"wrote {dest}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
