@@ -16,8 +16,8 @@ option(EDACSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # A native build runs only on machines with the build machine's instruction set.
 #
 # Floating point: -ffp-contract is always given explicitly (EDACSPH_FP_CONTRACT, default "fast"):
-# "fast" lets the compiler fuse a*b+c into one FMA instruction where the target has it (measured
-# about 15 % faster per step, native builds, Taylor-Green edac-tv); results then differ at the
+# "fast" lets the compiler fuse a*b+c into one FMA instruction where the target has it (fewer
+# instructions and one rounding instead of two in every pair term); results then differ at the
 # round-off level between machines with and without FMA. "off" fuses nothing, so every result is
 # rounded exactly as the source is written and a native build gives bitwise the numbers of a
 # portable one.
@@ -79,8 +79,8 @@ if(EDACSPH_MARCH)
   if(${EDACSPH_MARCH_OK})
     target_compile_options(_core PRIVATE ${EDACSPH_MARCH})
     # On AVX-512 targets GCC uses 256-bit vectors unless told otherwise; the row-wise pair loops
-    # (8 entries a block, cpp/core/sph/pair_loop.hpp) run 7-9 % faster per step with 512-bit
-    # ones here (Taylor-Green edac-tv, nx = 100). No effect on other targets, nor on any result.
+    # work in blocks of 8 float64 entries (cpp/core/sph/pair_loop.hpp), one 512-bit vector each,
+    # so they run faster with 512-bit ones. No effect on other targets, nor on any result.
     check_cxx_compiler_flag("-mprefer-vector-width=512" EDACSPH_HAVE_PREFER_512)
     if(EDACSPH_HAVE_PREFER_512)
       target_compile_options(_core PRIVATE -mprefer-vector-width=512)

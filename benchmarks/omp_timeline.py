@@ -7,9 +7,9 @@ regions (fork to the last thread's return), how long the main thread waited for 
 region's end and the other way round, and the time between regions, when only the main thread
 runs (Python, the bindings, serial C++), with the largest of those gaps. Each probe hit costs a
 few microseconds, which fall mostly into the gaps: read them as upper bounds, and the spans of
-small regions too (the PEC correction's region, which has a barrier inside, read 163-194 us on one
-thread with probes where perf samples put it at about 70). ``--threads 1`` gives the spans to set
-against the two-thread ones.
+small regions too (a region with a barrier inside, such as the PEC correction's, can read
+several times what perf samples put it at). ``--threads 1`` gives the spans to set against the
+two-thread ones.
 
     sudo python benchmarks/omp_timeline.py [--nx 100] [--steps 600] [--threads 2|1]
 """

@@ -134,6 +134,23 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("memory_B_per_particle", "memory B/p"),
         ],
     ),
+    "rate_bits": (
+        "Carried-rate precision (`rate_bits.py`)",
+        "Taylor-Green, an ensemble of runs whose lattices differ by a 1e-9 dx jiggle (the flow "
+        "amplifies round-off, so single runs cannot tell precisions apart), with the carried rates "
+        "in float64, float32 (24 bits) and 16 significant bits: the L1 speed error averaged over "
+        "time, mean over the ensemble and its range. Precisions that do not differ beyond the "
+        "range are equally accurate.",
+        [
+            ("scheme", "scheme"),
+            ("nx", "nx"),
+            ("tf", "t"),
+            ("runs", "runs"),
+            ("rates", "carried rates"),
+            ("l1_speed_mean", "L1 speed error, mean"),
+            ("l1_speed_range", "range"),
+        ],
+    ),
     "bench_step": (
         "Step throughput (`bench_step.py`)",
         "Taylor-Green, edac-tv, quintic kernel, h = dx: wall time of a step per particle, median "

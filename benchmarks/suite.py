@@ -106,8 +106,8 @@ COMMON = dict(kernel="quintic", hdx=1.0, c0_factor=10.0)
 # -- small helpers -------------------------------------------------------------------------------
 #: The cavity is scored on its centreline profiles averaged over the last ``last`` outputs,
 #: ``every`` apart in simulated time, for both codes: at t = 10 the Re = 100 flow still moves, and
-#: one snapshot scores the moment as much as the scheme (measured: at nx = 25 edacsph's one-snapshot
-#: RMS error moved between 0.0099 and 0.025 with the number of wall layers alone).
+#: one snapshot scores the moment as much as the scheme (a change as small as the number of wall
+#: layers moves a one-snapshot error by a factor of two at nx = 25).
 CAVITY_AVERAGE = dict(last=5, every=0.5)
 
 

@@ -332,9 +332,9 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
   // Blocks go to threads by affinity (AffineBlocks: each thread its own contiguous range first),
   // and so does the copy below, over the same ranges, so a thread mostly copies the rows it built,
   // into about the part of the list its share of every later pair loop reads (the fluid is kept in
-  // cell order): they stay in its cache. (A dynamic schedule made each block's buffer change cores
-  // from step to step; a static copy waited for the thread that also runs Python, whose cache
-  // holds less of the list: measured at 10^4 particles, 75 us against 46 for the other thread.)
+  // cell order): they stay in its cache. (A dynamic schedule would move each block's buffer
+  // between cores from step to step; a static copy would wait for the thread that also runs
+  // Python, whose cache holds less of the list.)
   AffineBlocks blocks(nb);
 #pragma omp parallel
   blocks.run([&](std::int64_t b) {

@@ -58,7 +58,7 @@ inline Share thread_share(std::int64_t n, int t, int T) { return {n * t / T, n *
 // order, as a static schedule would give them (so the same thread keeps meeting the same data from
 // one loop and one step to the next); a thread that has finished its range then takes the blocks
 // left in the others'. With a static schedule every loop waits for the slower thread: the halves
-// of a neighbour list need not cost the same (7 % apart on Taylor-Green), and on a shared host one
+// of a neighbour list need not cost the same (rows differ in length), and on a shared host one
 // core can run slower than the other.
 // Which thread runs a block never changes a result here: every block writes only its own outputs.
 // Construct just before the region (no allocation); every thread of the region calls run().

@@ -108,7 +108,7 @@ class ParticleArray {
       seen[j] = 1;
     }
     // One column per thread at a time, each through that thread's buffer (kept between calls: the
-    // fluid is re-sorted every few steps, and this pass over every column used to be serial).
+    // fluid is re-sorted every few steps, and a serial pass over every column would dominate it).
     const auto ncol = static_cast<std::int64_t>(order_.size());
     perm_scratch_.resize(static_cast<std::size_t>(max_threads()));
 #pragma omp parallel for schedule(dynamic, 1)

@@ -1,6 +1,6 @@
 """Long runs (pytest -m slow): walls never leak, pressure stays bounded.
 
-Measured results are in the issue notes; the bounds here are what a correct run must meet."""
+The bounds here are what a correct run must meet."""
 
 from __future__ import annotations
 
@@ -49,9 +49,9 @@ def test_dam_break_never_leaks(scheme):
     centre gets even half a spacing past the wall surface (the first wall layer's centres are at
     dx/2).
 
-    Before the case's EDAC defaults had artificial viscosity (alpha = 0.1) and walls that only
-    push, a particle went through all four layers of the right wall at t = 1.45 (nx = 20; at most
-    0.6 dx past the surface with walls that only push, none with both; issue 8 notes)."""
+    Without the case's EDAC defaults, artificial viscosity (alpha = 0.1) and walls that only
+    push, a particle goes through all four layers of the right wall at t = 1.45 (nx = 20; at most
+    0.6 dx past the surface with walls that only push, none with both; docs/schemes.md)."""
     db = cases.get("dam_break")
     scene = db.make(nx=20)
     sim = edacsph.Simulation(scene, scheme, tf=0.0, **cases.scheme_options("dam_break", scheme))

@@ -28,7 +28,7 @@ DEFAULTS = dict(nx=30, W=1.0, H=2.0, tank=4.0, g=9.81, rho0=1000.0, tf=1.0)
 #: scheme options this case needs unless the user says otherwise
 SCHEME_OPTIONS = {
     # alpha = 0.1 artificial viscosity, as WCSPH has in this case: without it impacts drive
-    # particles into and through the wall layers at coarse resolution (issue 8 notes)
+    # particles into and through the wall layers at coarse resolution (docs/schemes.md)
     "edac": dict(hdx=1.3, clamp_wall_pressure=True, av_alpha=0.1),
     "wcsph": dict(hdx=1.3),
 }

@@ -21,11 +21,9 @@ Wall number density is **not** recomputed (by default): each wall particle keeps
 value sigma_w = 1/dx^D, as the reference implementation does. The walls continue the fluid
 lattice and never move, so this is their number density; a sum recomputed every step would come
 out deficient in the outer wall rows, whose support runs off the end of the wall, and would give
-those rows too large a volume V_w = 1/sigma_w in the fluid-wall terms. (Measured, the choice
-hardly matters: Poiseuille and Couette at nx = 10 agree to 0.5 % of their error, and the cavity at
-nx = 20, Re = 100, t = 10 has a centreline RMS error of 0.025 frozen against 0.028 recomputed.)
-The fluid's own sigma does include its wall neighbours. ``recompute_wall_sigma=True`` sums the
-wall sigma every evaluation, as EDAC does.
+those rows too large a volume V_w = 1/sigma_w in the fluid-wall terms. (The choice hardly
+changes the channel and cavity errors.) The fluid's own sigma does include its wall neighbours.
+``recompute_wall_sigma=True`` sums the wall sigma every evaluation, as EDAC does.
 
 TVF is for confined flows only: at a free surface summation density and the background pressure
 produce a spurious push (missing neighbours), so :meth:`TVF.check_scene` refuses scenes flagged
