@@ -184,6 +184,14 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("steal", "steal (2T, median)"),
         ],
     ),
+    "bench_step_overhead": (
+        "Python's share of a step (`bench_step.py --overhead`)",
+        "Taylor-Green, edac-tv: the wall time of `Simulation.run()` outside the core's calls "
+        "(each call timed through a forwarding proxy, whose own cost counts as outside), and an "
+        "upper bound: run() on an 8 x 8 box, where the C++ work is next to nothing, over run() at "
+        "the size (on 2 threads it also counts each OpenMP region's fork and join).",
+        [("n", "N"), ("threads", "threads"), ("share", "Python's share"), ("bound", "bound")],
+    ),
     "build_and_tests": (
         "Build and test-suite time",
         "Wall time of a fresh `pip install .` into an empty virtual environment (dependencies "
