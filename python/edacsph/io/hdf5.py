@@ -101,8 +101,8 @@ def write_snapshot(
 
 def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> None:
     """Lossless gzip with byte shuffling (both standard HDF5 filters, so ParaView reads them):
-    grouping the bytes of each significance together lets gzip find the repeated high bytes of
-    smooth fields (``benchmarks/snapshot_size.py`` measures it). One chunk per array up to 64 Ki
+    grouping the bytes of each significance together puts the slowly varying high bytes of
+    smooth fields side by side, where gzip finds their repeats. One chunk per array up to 64 Ki
     values keeps the chunk index small."""
     n = len(data)
     if n == 0:
