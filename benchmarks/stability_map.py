@@ -56,10 +56,7 @@ make = dict(make)
 make["nx"] = nx if case != "dam_break" else max(nx // 2, 8)
 opts = cases.scheme_options(case, scheme); opts.update(extra)
 sch = edacsph.schemes.get(scheme, **opts)
-import inspect
-if "layers" in inspect.signature(mod.make).parameters:
-    make["layers"] = sch.wall_layers()
-scene = mod.make(**make)
+scene = mod.make(scheme=sch, **make)  # a case with walls asks sch for its layer count
 out = dict(status="stable", detail="")
 try:
     sim = edacsph.Simulation(scene, sch, tf=tf)

@@ -283,10 +283,17 @@ def edacsph_setup(case_name: str, scheme_name: str, nx: int, native: bool) -> di
 
 
 def make_kwargs(case: Any, nx: int, scheme: Any) -> dict[str, Any]:
-    import inspect
+    kw: dict[str, Any] = {"nx": int(nx)}
+    if hasattr(case, "parameters"):  # a declared case (edacsph.cases.base.Case)
+        declared = case.parameters()
+        if case.name in RE and "re" in declared:
+            kw["re"] = RE[case.name]
+        if "layers" in declared:
+            kw["layers"] = case.wall_layers(scheme)
+        return kw
+    import inspect  # older edacsph: case modules with make() signatures
 
     accepted = inspect.signature(case.make).parameters
-    kw: dict[str, Any] = {"nx": int(nx)}
     if case.NAME in RE and "re" in accepted:
         kw["re"] = RE[case.NAME]
     if "layers" in accepted:

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import inspect
-import json
 import sys
 import time
 from typing import Any
@@ -57,8 +56,6 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a built-in case", description="Run a built-in case.")
     run.add_argument("case", help="case name (see 'edacsph cases')")
     run.add_argument("--scheme", help="scheme name (default: the case's own)")
-    run.add_argument("--nx", type=_positive_int, help="particles across the reference length")
-    run.add_argument("--re", type=_positive_float, help="Reynolds number")
     run.add_argument("--tf", type=_nonneg_float, help="final time")
     run.add_argument("--dt", type=_positive_float, help="fixed time step (default: stable step)")
     run.add_argument(
@@ -77,7 +74,6 @@ def build_parser() -> argparse.ArgumentParser:
         help="EDAC: Monaghan artificial viscosity in the momentum equation (0 = off)",
     )
     run.add_argument("--form", choices=["journal", "seed"], help="EDAC form")
-    run.add_argument("--perturb", type=_nonneg_float, help="random lattice perturbation / dx")
     run.add_argument(
         "--fields",
         help="comma-separated properties to write (positions always); "
@@ -92,6 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="continue from this snapshot (same case; scheme and settings from it)",
     )
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    _case_arguments(run)
     run.set_defaults(func=_run)
 
     run.add_argument(
@@ -167,20 +164,9 @@ def _run(args: argparse.Namespace) -> int:
     options = cases.scheme_options(case, scheme_name)
     options.update(_scheme_options(args, schemes.SCHEMES[scheme_name]))
     scheme = schemes.get(scheme_name, **options)
-    make_args: dict[str, Any] = {}
-    accepted = inspect.signature(case.make).parameters
-    for flag, key in (("nx", "nx"), ("re", "re"), ("perturb", "perturb")):
-        v = getattr(args, flag)
-        if v is None:
-            continue
-        if key not in accepted:
-            raise ValueError(f"case {case.NAME!r} has no option --{flag}")
-        make_args[key] = v
-    if "layers" in accepted:
-        make_args["layers"] = scheme.wall_layers()
-    scene = case.make(**make_args)
-    tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
-    outdir = args.directory or f"{case.NAME}_output"
+    scene = _make_scene(args, case, scheme)
+    tf = args.tf if args.tf is not None else case.tf
+    outdir = args.directory or f"{case.name}_output"
     sim = Simulation(
         scene,
         scheme,
@@ -196,13 +182,13 @@ def _run(args: argparse.Namespace) -> int:
     )
     if not args.quiet:
         print(
-            f"edacsph: {case.NAME} with {scheme.name}: {len(scene.fluid)} fluid particles, "
+            f"edacsph: {case.name} ({scene.dim}D) with {scheme.name}: {len(scene.fluid)} fluid particles, "
             f"{0 if scene.wall is None else len(scene.wall)} wall particles, dt = {sim.dt:.4g}, "
             f"tf = {tf:g}, output in {outdir}/"
         )
     info = sim.run()
     if not args.quiet:
-        errs = case.errors(scene, sim.t) if hasattr(case, "errors") else {}
+        errs = case.errors(scene, sim.t)
         print(
             f"edacsph: done: {info.steps} steps to t = {info.t:.6g} in {info.wall_time:.2f} s "
             f"({info.particle_steps_per_second / 1e6:.3g} M particle-steps/s), "
@@ -245,24 +231,23 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
     from .simulation import Simulation
 
     snap = read_snapshot(args.restart_file)
-    if snap.get("case") != case.NAME:
+    if snap.get("case") != case.name:
         raise ValueError(
-            f"{args.restart_file} is a snapshot of case {snap.get('case')!r}, not {case.NAME!r}"
+            f"{args.restart_file} is a snapshot of case {snap.get('case')!r}, not {case.name!r}"
         )
     if args.scheme and args.scheme != snap.get("scheme"):
         raise ValueError(
             f"{args.restart_file} was written by scheme {snap.get('scheme')!r}, not {args.scheme!r}"
         )
     fixed = [
-        f
-        for f in ("nx", "re", "dt", "kernel", "hdx", "c0", "alpha", "av_alpha", "form", "perturb")
+        "--" + f.replace("_", "-")
+        for f in ("dt", "kernel", "hdx", "c0", "alpha", "av_alpha", "form")
         if getattr(args, f) is not None
-    ]
+    ] + list(_case_flags_given(args))
     if fixed:
-        flag = fixed[0].replace("_", "-")
-        raise ValueError(f"--{flag} cannot change on restart (the snapshot fixes it)")
-    tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
-    outdir = args.directory or f"{case.NAME}_output"
+        raise ValueError(f"{fixed[0]} cannot change on restart (the snapshot fixes it)")
+    tf = args.tf if args.tf is not None else case.tf
+    outdir = args.directory or f"{case.name}_output"
     sim = Simulation.restart(
         args.restart_file,
         tf=tf,
@@ -282,13 +267,94 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
 
 
 def _cases(args: argparse.Namespace) -> int:
+    """Each case with its declared parameters: flag, default and unit, doc, valid range."""
     from . import cases
 
     for name in cases.names():
         c = cases.get(name)
-        print(f"{name:14s} {c.DESCRIPTION}")
-        print(f"{'':14s} default scheme: {c.DEFAULT_SCHEME}; defaults: {json.dumps(c.DEFAULTS)}")
+        dims = " or ".join(f"{d}D" for d in c.dims)
+        print(f"{name}: {c.description}")
+        print(f"  default scheme {c.default_scheme}, tf = {c.tf:g}, {dims}; {c.reference_note}")
+        for scheme, opts in c.scheme_defaults.items():
+            shown = ", ".join(f"{k}={v}" for k, v in opts.items())
+            print(f"  with {scheme}: {shown}")
+        for p in c.parameters().values():
+            print(f"    {p.describe()}")
     return 0
+
+
+# -- case flags: built from the cases' declared parameters ------------------------------------
+_CASE_DEST = "case_"
+
+
+def _case_params() -> dict[str, list[Any]]:
+    """Every case parameter name with its declarations (one per case that has it)."""
+    from . import cases
+
+    out: dict[str, list[Any]] = {}
+    for name in cases.names():
+        for p in cases.get(name).parameters().values():
+            out.setdefault(p.name, []).append((name, p))
+    return out
+
+
+def _case_arguments(run: argparse.ArgumentParser) -> None:
+    """One flag per declared case parameter (the union over the cases: a case refuses the
+    flags it does not declare). A value is parsed and checked at once when every case that
+    declares the parameter agrees on what is valid, else by the case when it builds."""
+    group = run.add_argument_group(
+        "case parameters", "the case's own (defaults and units: edacsph cases)"
+    )
+    for name, decls in _case_params().items():
+        first = decls[0][1]
+        same = all(
+            p.type is first.type and p.requirement() == first.requirement() for _, p in decls
+        )
+        check = first if same else None
+
+        def parse(text: str, p: Any = first, check: Any = check) -> Any:
+            try:
+                return check.parse(text) if check else p.type(text)
+            except ValueError as exc:
+                msg = str(exc) if check else f"expected {_TYPE_WORDS[p.type]}, got {text!r}"
+                raise argparse.ArgumentTypeError(msg) from None
+
+        owners = ", ".join(c for c, _ in decls)
+        unit = f" [{first.unit}]" if first.unit else ""
+        group.add_argument(
+            first.flag,
+            dest=_CASE_DEST + name,
+            type=parse,
+            metavar=name.upper(),
+            help=f"{first.doc}{unit} ({owners})",
+        )
+
+
+_TYPE_WORDS = {int: "an integer", float: "a number", str: "a string", bool: "a bool"}
+
+
+def _case_flags_given(args: argparse.Namespace) -> dict[str, Any]:
+    """The case flags on the command line: flag -> value."""
+    return {
+        "--" + k[len(_CASE_DEST) :].replace("_", "-"): v
+        for k, v in vars(args).items()
+        if k.startswith(_CASE_DEST) and v is not None
+    }
+
+
+def _make_scene(args: argparse.Namespace, case: Any, scheme: Any) -> Any:
+    """The case's scene from its flags (a flag the case does not declare is refused) for
+    ``scheme``, which the case asks for its wall layer count."""
+    declared = case.parameters()
+    values = {}
+    for k, v in vars(args).items():
+        if not k.startswith(_CASE_DEST) or v is None:
+            continue
+        name = k[len(_CASE_DEST) :]
+        if name not in declared:
+            raise ValueError(f"case {case.name!r} has no option --{name.replace('_', '-')}")
+        values[name] = v
+    return case.make(scheme=scheme, **values)
 
 
 def _demo(args: argparse.Namespace) -> int:

@@ -1,19 +1,24 @@
-"""Built-in cases. Each is a module with ``NAME``, ``DESCRIPTION``, ``DEFAULTS``, ``make(...)``
-returning a :class:`~edacsph.scene.Scene`, and ``errors(scene, t)`` against its exact solution."""
+"""Built-in cases. Each is a :class:`~edacsph.cases.base.Case`: declared parameters
+(:class:`~edacsph.cases.base.Param`), ``make(**params)`` returning a
+:class:`~edacsph.scene.Scene`, ``errors(scene, t)`` against its exact solution or reference data,
+its default scheme, per-scheme default options and default end time."""
 
 from __future__ import annotations
 
-from types import ModuleType
+from . import cavity, couette, dam_break, hydrostatic_tank, poiseuille, taylor_green
+from .base import Case, Param
 
-from . import cavity, couette, dam_break, poiseuille, taylor_green
-
-CASES: dict[str, ModuleType] = {
-    m.NAME: m for m in (taylor_green, poiseuille, couette, cavity, dam_break)
+CASES: dict[str, Case] = {
+    m.CASE.name: m.CASE
+    for m in (taylor_green, poiseuille, couette, cavity, dam_break, hydrostatic_tank)
 }
 
 
-def get(name: str) -> ModuleType:
-    """The case module called ``name``, or ValueError listing the known cases."""
+def get(name: str | Case) -> Case:
+    """The case called ``name`` (or ``name`` itself if it is a Case), or ValueError listing the
+    known cases."""
+    if isinstance(name, Case):
+        return name
     key = str(name).strip().lower().replace("-", "_")
     if key not in CASES:
         raise ValueError(f"unknown case {name!r}; choose one of {', '.join(CASES)}")
@@ -24,8 +29,10 @@ def names() -> list[str]:
     return list(CASES)
 
 
-def scheme_options(case: str | ModuleType, scheme: str) -> dict:
-    """The options a case needs for a scheme (e.g. h/dx = 1.3 for the dam break); a user's
-    options override them."""
-    mod = get(case) if isinstance(case, str) else case
-    return dict(getattr(mod, "SCHEME_OPTIONS", {}).get(scheme, {}))
+def scheme_options(case: str | Case, scheme: str) -> dict:
+    """The options a case gives a scheme (e.g. h/dx = 1.3 for the dam break); a user's options
+    override them."""
+    return get(case).scheme_options(scheme)
+
+
+__all__ = ["CASES", "Case", "Param", "get", "names", "scheme_options"]

@@ -13,60 +13,14 @@ from __future__ import annotations
 
 import csv
 from importlib import resources
+from types import SimpleNamespace
 
 import numpy as np
 
-from .._validate import particle_count, positive_numbers
 from ..geometry import lattice, wall_layers
 from ..particles import ParticleArray
 from ..scene import Scene
-
-NAME = "dam_break"
-DESCRIPTION = "collapsing water column in an open tank (free surface), front vs experiments"
-DEFAULT_SCHEME = "edac"
-DEFAULTS = dict(nx=30, W=1.0, H=2.0, tank=4.0, g=9.81, rho0=1000.0, tf=1.0)
-#: scheme options this case needs unless the user says otherwise
-SCHEME_OPTIONS = {
-    # alpha = 0.1 artificial viscosity, as WCSPH has in this case: without it impacts drive
-    # particles into and through the wall layers at coarse resolution (issue 8 notes)
-    "edac": dict(hdx=1.3, clamp_wall_pressure=True, av_alpha=0.1),
-    "wcsph": dict(hdx=1.3),
-}
-
-
-def make(
-    nx: int = 30,
-    W: float = 1.0,
-    H: float = 2.0,
-    tank: float = 4.0,
-    g: float = 9.81,
-    rho0: float = 1000.0,
-    layers: int = 4,
-    headroom: float = 4.0,
-) -> Scene:
-    """nx: particles across the column width W. The domain extends ``headroom`` above the tank
-    so that splashes stay inside it."""
-    nx = particle_count(nx)
-    positive_numbers(("W", W), ("H", H), ("tank", tank), ("g", g), ("rho0", rho0))
-    if W >= tank:
-        raise ValueError(f"the column (W = {W}) must be narrower than the tank ({tank})")
-    dx = W / nx
-    if abs(round(H / dx) * dx - H) > 1e-9 or abs(round(tank / dx) * dx - tank) > 1e-9:
-        raise ValueError(f"H = {H} and tank = {tank} must be whole multiples of dx = W/nx = {dx}")
-    f = lattice([0.0, 0.0], [W, H], dx)
-    w = wall_layers([0.0, 0.0], [tank, tank], dx, layers, sides="lrb")
-    m = rho0 * dx * dx
-    fluid = ParticleArray("fluid", x=f[:, 0], y=f[:, 1], m=m, rho=rho0)
-    fluid.add_property("p", 0.0)
-    wall = ParticleArray("wall", x=w[:, 0], y=w[:, 1], m=m, rho=rho0)
-    U = float(np.sqrt(2 * g * H))
-    t = layers * dx
-    params = dict(
-        rho0=rho0, nu=0.0, U=U, g=[0.0, -g], W=W, H=H, tank=tank, gravity=g, free_surface=True
-    )
-    return Scene(
-        NAME, 2, [-t, -t], [tank + t, tank + headroom], [False, False], dx, fluid, wall, params
-    )
+from .base import Case, Param
 
 
 def front(scene: Scene) -> float:
@@ -98,14 +52,80 @@ def reference(series: str = "koshizuka_oka") -> np.ndarray:
     return np.array(rows)
 
 
-def errors(scene: Scene, t: float) -> dict[str, float]:
-    """The front against Koshizuka & Oka, interpolated at the run's non-dimensional time (only
-    within the data's time range)."""
-    ref = reference()
-    T = nondim_time(scene, t)
-    out = dict(T=T, front=front(scene))
-    if ref[0, 0] <= T <= ref[-1, 0]:
-        zref = float(np.interp(T, ref[:, 0], ref[:, 1]))
-        out["front_ref"] = zref
-        out["front_error"] = abs(out["front"] - zref) / zref
-    return out
+class DamBreak(Case):
+    name = "dam_break"
+    description = "collapsing water column in an open tank (free surface), front vs experiments"
+    params = (
+        Param("nx", int, 30, "", "particles across the column width (dx = W/nx)", "[4, inf)"),
+        Param("W", float, 1.0, "m", "column width", "(0, inf)"),
+        Param("H", float, 2.0, "m", "column height (a whole number of dx)", "(0, inf)"),
+        Param(
+            "tank", float, 4.0, "m", "tank width and wall height (a whole number of dx)", "(0, inf)"
+        ),
+        Param("g", float, 9.81, "m/s^2", "gravity", "(0, inf)"),
+        Param("rho0", float, 1000.0, "kg/m^3", "density", "(0, inf)"),
+        Param("headroom", float, 4.0, "m", "domain height above the tank walls", "(0, inf)"),
+    )
+    walls = True
+    default_scheme = "edac"
+    # alpha = 0.1 artificial viscosity, as WCSPH has in this case: without it impacts drive
+    # particles into and through the wall layers at coarse resolution
+    scheme_defaults = {
+        "edac": dict(hdx=1.3, clamp_wall_pressure=True, av_alpha=0.1),
+        "wcsph": dict(hdx=1.3),
+    }
+    tf = 1.0
+    reference_note = "surge front vs Koshizuka & Oka (1996) and Martin & Moyce (1952)"
+
+    def build(self, p: SimpleNamespace) -> Scene:
+        """The domain extends ``headroom`` above the tank so that splashes stay inside it."""
+        W, H, tank, g, rho0, layers = p.W, p.H, p.tank, p.g, p.rho0, p.layers
+        if W >= tank:
+            raise ValueError(f"the column (W = {W}) must be narrower than the tank ({tank})")
+        dx = W / p.nx
+        if abs(round(H / dx) * dx - H) > 1e-9 or abs(round(tank / dx) * dx - tank) > 1e-9:
+            raise ValueError(
+                f"H = {H} and tank = {tank} must be whole multiples of dx = W/nx = {dx}"
+            )
+        f = lattice([0.0, 0.0], [W, H], dx)
+        w = wall_layers([0.0, 0.0], [tank, tank], dx, layers, sides="lrb")
+        m = rho0 * dx * dx
+        fluid = ParticleArray("fluid", x=f[:, 0], y=f[:, 1], m=m, rho=rho0)
+        fluid.add_property("p", 0.0)
+        wall = ParticleArray("wall", x=w[:, 0], y=w[:, 1], m=m, rho=rho0)
+        U = float(np.sqrt(2 * g * H))
+        t = layers * dx
+        params = dict(
+            rho0=rho0, nu=0.0, U=U, g=[0.0, -g], W=W, H=H, tank=tank, gravity=g, free_surface=True
+        )
+        return Scene(
+            self.name,
+            2,
+            [-t, -t],
+            [tank + t, tank + p.headroom],
+            [False, False],
+            dx,
+            fluid,
+            wall,
+            params,
+        )
+
+    front = staticmethod(front)
+    nondim_time = staticmethod(nondim_time)
+    reference = staticmethod(reference)
+
+    def errors(self, scene: Scene, t: float) -> dict[str, float]:
+        """The front against Koshizuka & Oka, interpolated at the run's non-dimensional time
+        (only within the data's time range)."""
+        ref = reference()
+        T = nondim_time(scene, t)
+        out = dict(T=T, front=front(scene))
+        if ref[0, 0] <= T <= ref[-1, 0]:
+            zref = float(np.interp(T, ref[:, 0], ref[:, 1]))
+            out["front_ref"] = zref
+            out["front_error"] = abs(out["front"] - zref) / zref
+        return out
+
+
+CASE = DamBreak()
+errors = CASE.errors

@@ -2,52 +2,21 @@
 
 u = -U e^{bt} cos(2 pi x) sin(2 pi y),  v = U e^{bt} sin(2 pi x) cos(2 pi y),
 p = -rho U^2 e^{2bt} (cos 4 pi x + cos 4 pi y)/4,  b = -8 pi^2 nu / L^2  (= -8 pi^2/Re for U = L = 1).
+
+In 3D (``dim=3``) the same vortex fills the periodic cube [0, L]^3, extruded along z with w = 0:
+it is an exact solution of the 3D Navier-Stokes equations too (no z dependence, no z velocity).
 """
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+from typing import Any
+
 import numpy as np
 
-from .._validate import particle_count, positive_numbers
 from ..particles import ParticleArray
 from ..scene import Scene, lattice
-
-NAME = "taylor_green"
-DESCRIPTION = "Taylor-Green vortex, periodic unit square, exact decaying solution"
-DEFAULT_SCHEME = "edac-tv"
-DEFAULTS = dict(nx=50, re=100.0, U=1.0, L=1.0, rho0=1.0, tf=2.0, perturb=0.0, seed=1)
-
-
-def make(
-    nx: int = 50,
-    re: float = 100.0,
-    U: float = 1.0,
-    L: float = 1.0,
-    rho0: float = 1.0,
-    perturb: float = 0.0,
-    seed: int = 1,
-    layers: int = 0,
-) -> Scene:
-    """Particles on a cell-centred lattice of nx x nx, velocity and pressure from the exact solution.
-
-    perturb: shift each coordinate by perturb * dx * uniform(-1, 1) (seeded), to break the lattice.
-    ``layers`` is accepted for a uniform case signature (no walls here).
-    """
-    nx, re, U, L, rho0 = _check(nx, re, U, L, rho0)
-    if not 0.0 <= perturb < 0.5:
-        raise ValueError(f"perturb must be in [0, 0.5), got {perturb!r}")
-    dx = L / nx
-    pts = lattice([0, 0], [L, L], dx)
-    if perturb > 0:
-        rng = np.random.default_rng(seed)
-        pts = np.mod(pts + perturb * dx * rng.uniform(-1.0, 1.0, pts.shape), L)
-    nu = U * L / re
-    fluid = ParticleArray("fluid", dim=2, x=pts[:, 0], y=pts[:, 1], m=rho0 * dx * dx, rho=rho0)
-    u, v, p = exact(pts[:, 0], pts[:, 1], 0.0, U=U, L=L, nu=nu, rho0=rho0)
-    fluid.u, fluid.v = u, v
-    fluid.add_property("p", p)
-    params = dict(rho0=rho0, nu=nu, U=U, L=L, Re=re, g=[0.0, 0.0], perturb=perturb, seed=seed)
-    return Scene(NAME, 2, [0.0, 0.0], [L, L], [True, True], dx, fluid, None, params)
+from .base import Case, Param, cell_volume
 
 
 def decay_rate(nu: float, L: float = 1.0) -> float:
@@ -64,32 +33,82 @@ def exact(x, y, t, U=1.0, L=1.0, nu=0.01, rho0=1.0):
     return u, v, p
 
 
-def errors(scene: Scene, t: float) -> dict[str, float]:
-    """Errors of the fluid state at time t against the exact solution.
-
-    decay: |max|u| - U e^{bt}| / (U e^{bt});  l1_speed: mean | |u| - |u_e| | / mean |u_e|;
-    p_l1: mean |(p - mean p) - (p_e - mean p_e)| / max|p_e| (global means removed: the pressure
-    level is arbitrary, a local mean would hide the error).
-    """
-    P = scene.params
-    f = scene.fluid
-    ue, ve, pe = exact(f.x, f.y, t, U=P["U"], L=P["L"], nu=P["nu"], rho0=P["rho0"])
-    speed = np.hypot(f.u, f.v)
-    speed_e = np.hypot(ue, ve)
-    umax_e = P["U"] * np.exp(decay_rate(P["nu"], P["L"]) * t)
-    out = dict(
-        decay=abs(speed.max() - umax_e) / umax_e,
-        l1_speed=float(np.mean(np.abs(speed - speed_e)) / np.mean(speed_e)),
-        umax=float(speed.max()),
-        umax_exact=float(umax_e),
+class TaylorGreen(Case):
+    name = "taylor_green"
+    description = "Taylor-Green vortex, periodic unit square (cube in 3D), exact decaying solution"
+    params = (
+        Param("nx", int, 50, "", "particles along each side (dx = L/nx)", "[4, inf)"),
+        Param("re", float, 100.0, "", "Reynolds number U L/nu", "(0, inf)"),
+        Param("U", float, 1.0, "m/s", "peak velocity at t = 0", "(0, inf)"),
+        Param("L", float, 1.0, "m", "side of the periodic box", "(0, inf)"),
+        Param("rho0", float, 1.0, "kg/m^3", "density", "(0, inf)"),
+        Param("perturb", float, 0.0, "dx", "random shift of each coordinate (seeded)", "[0, 0.5)"),
+        Param("seed", int, 1, "", "seed of the perturbation", "[0, inf)"),
     )
-    if "p" in f:
-        dp = (f.p - f.p.mean()) - (pe - pe.mean())
-        out["p_l1"] = float(np.mean(np.abs(dp)) / np.abs(pe).max())
-    return out
+    dims = (2, 3)
+    default_scheme = "edac-tv"
+    tf = 2.0
+    reference_note = "exact decaying vortex (decay of max |u|, L1 of |u|, p minus its mean)"
+
+    def build(self, p: SimpleNamespace) -> Scene:
+        """Particles on a cell-centred lattice of nx^dim, velocity and pressure from the exact
+        solution; ``perturb`` shifts each coordinate by perturb * dx * uniform(-1, 1)."""
+        L, dim = p.L, p.dim
+        dx = L / p.nx
+        pts = lattice([0.0] * dim, [L] * dim, dx)
+        if p.perturb > 0:
+            rng = np.random.default_rng(p.seed)
+            pts = np.mod(pts + p.perturb * dx * rng.uniform(-1.0, 1.0, pts.shape), L)
+        nu = p.U * L / p.re
+        coords = dict(zip("xyz", pts.T))
+        fluid = ParticleArray(
+            "fluid", dim=dim, **coords, m=p.rho0 * cell_volume(dx, dim), rho=p.rho0
+        )
+        u, v, pe = exact(pts[:, 0], pts[:, 1], 0.0, U=p.U, L=L, nu=nu, rho0=p.rho0)
+        fluid.u, fluid.v = u, v
+        fluid.add_property("p", pe)
+        params = dict(
+            rho0=p.rho0,
+            nu=nu,
+            U=p.U,
+            L=L,
+            Re=p.re,
+            g=[0.0] * dim,
+            perturb=p.perturb,
+            seed=p.seed,
+        )
+        return Scene(self.name, dim, [0.0] * dim, [L] * dim, [True] * dim, dx, fluid, None, params)
+
+    exact = staticmethod(exact)
+    decay_rate = staticmethod(decay_rate)
+
+    def errors(self, scene: Scene, t: float) -> dict[str, float]:
+        """Errors of the fluid state at time t against the exact solution.
+
+        decay: |max|u| - U e^{bt}| / (U e^{bt});  l1_speed: mean | |u| - |u_e| | / mean |u_e|;
+        p_l1: mean |(p - mean p) - (p_e - mean p_e)| / max|p_e| (global means removed: the
+        pressure level is arbitrary, a local mean would hide the error); in 3D also
+        wmax: max |w| / (U e^{bt}) (the exact w is 0).
+        """
+        P = scene.params
+        f = scene.fluid
+        ue, ve, pe = exact(f.x, f.y, t, U=P["U"], L=P["L"], nu=P["nu"], rho0=P["rho0"])
+        speed = np.hypot(f.u, f.v) if scene.dim == 2 else np.sqrt(f.u**2 + f.v**2 + f.w**2)
+        speed_e = np.hypot(ue, ve)
+        umax_e = P["U"] * np.exp(decay_rate(P["nu"], P["L"]) * t)
+        out: dict[str, Any] = dict(
+            decay=abs(speed.max() - umax_e) / umax_e,
+            l1_speed=float(np.mean(np.abs(speed - speed_e)) / np.mean(speed_e)),
+            umax=float(speed.max()),
+            umax_exact=float(umax_e),
+        )
+        if "p" in f:
+            dp = (f.p - f.p.mean()) - (pe - pe.mean())
+            out["p_l1"] = float(np.mean(np.abs(dp)) / np.abs(pe).max())
+        if scene.dim == 3:
+            out["wmax"] = float(np.abs(f.w).max() / umax_e)
+        return out
 
 
-def _check(nx, re, U, L, rho0):
-    nx = particle_count(nx)
-    positive_numbers(("re", re), ("U", U), ("L", L), ("rho0", rho0))
-    return nx, float(re), float(U), float(L), float(rho0)
+CASE = TaylorGreen()
+errors = CASE.errors
