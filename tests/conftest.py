@@ -58,25 +58,10 @@ def run_channel_errors(case, nx, times=(2.0, 100.0), scheme="edac", **scheme_opt
 
 def open_tank(nx=20, H=0.5, W=1.0, g=1.0, nu=0.05, layers=3, top=1.5):
     """Water of depth H at rest (p = 0) in an open tank of width W (walls left, right, bottom up to
-    1.5 H); the domain reaches ``top`` * H. Gravity g downwards, EDAC-style parameters."""
-    from edacsph import ParticleArray, Scene, lattice, wall_layers
+    1.5 H); the domain reaches ``top`` * H. Gravity g downwards: the built-in hydrostatic_tank."""
+    from edacsph import cases
 
-    dx = W / nx
-    f = lattice([0, 0], [W, H], dx)
-    w = wall_layers([0, 0], [W, 1.5 * H], dx, layers, sides="lrb")
-    fluid = ParticleArray("fluid", x=f[:, 0], y=f[:, 1], m=dx * dx, rho=1.0, p=0.0)
-    wall = ParticleArray("wall", x=w[:, 0], y=w[:, 1], m=dx * dx, rho=1.0)
-    return Scene(
-        "custom",
-        2,
-        [-layers * dx, -layers * dx],
-        [W + layers * dx, top * H],
-        [False, False],
-        dx,
-        fluid,
-        wall,
-        dict(rho0=1.0, nu=nu, U=np.sqrt(2 * g * H), g=[0.0, -g], H=H),
-    )
+    return cases.get("hydrostatic_tank").make(nx=nx, H=H, W=W, g=g, nu=nu, layers=layers, top=top)
 
 
 @pytest.fixture

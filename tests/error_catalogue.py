@@ -703,6 +703,14 @@ CATALOGUE: list[Entry] = [
         "whole multiple",
     ),
     E(
+        "geometry-sides-3d",
+        "wall_layers",
+        "a z side for a 2D box",
+        lambda t: edacsph.wall_layers([0, 0], [1, 1], 0.1, 3, sides="lrbn"),
+        ValueError,
+        "sides must use the letters l, r, b, t in 2D",
+    ),
+    E(
         "case-dambreak",
         "cases",
         "a dam-break column not on the lattice",

@@ -248,7 +248,7 @@ class Case:
         if scheme is None or isinstance(scheme, str):
             name = self.default_scheme if scheme is None else scheme
             scheme = schemes.get(name, **self.scheme_options(name))
-        return int(scheme.wall_layers())
+        return int(scheme.wall_layers(dim))
 
     # -- implemented by each case --------------------------------------------------------------
     def build(self, p: SimpleNamespace) -> Scene:

@@ -44,7 +44,9 @@ class Scheme(ABC):
         c0_factor: float = 10.0,
         eta: float = 0.01,
     ) -> None:
-        self.kernel = Kernel(kernel, 2)
+        # 2D until configure(scene) sets the scene's dimension (and the kernel's normalisation)
+        self.dim = 2
+        self.kernel = Kernel(kernel, self.dim)
         if not (math.isfinite(hdx) and hdx > 0):
             raise ValueError(f"hdx (h/dx) must be a positive number, got {hdx!r}")
         if c0 is not None and not (math.isfinite(c0) and c0 > 0):
@@ -68,12 +70,22 @@ class Scheme(ABC):
     def wall_properties(self, dim: int) -> dict[str, float]:
         """Properties the walls need."""
 
-    def wall_layers(self) -> int:
-        """Wall rows needed to cover the kernel support at spacing dx."""
+    def wall_layers(self, dim: int | None = None) -> int:
+        """Wall rows needed to cover the kernel support at spacing dx in a ``dim``-dimensional
+        scene (default: the configured one). The support radius, support_factor * h, is the
+        same in 2D and 3D, so is the count; ``dim`` is checked for a clear error."""
+        if dim is not None and dim not in (2, 3):
+            raise ValueError(f"wall_layers: dim must be 2 or 3, got {dim!r}")
         return int(math.ceil(self.kernel.support_factor * self.hdx - 1e-9))
 
     def configure(self, scene: Any) -> dict[str, Any]:
-        """Derive numerical parameters from the scene; returns them (stored in ``self.p``)."""
+        """Derive numerical parameters from the scene; returns them (stored in ``self.p``).
+
+        Sets the dimension (``self.dim``) and the kernel of that dimension (its normalisation
+        sigma_D), which :meth:`evolved` and the stages follow."""
+        self.dim = int(scene.dim)
+        if self.kernel.dim != self.dim:
+            self.kernel = Kernel(self.kernel.name, self.dim)
         P = scene.params
         h = self.hdx * scene.dx
         c0 = self.c0_user if self.c0_user is not None else self.c0_factor * P["U"]
@@ -170,8 +182,9 @@ class Scheme(ABC):
         return {a: list(props) for a, props in self.snapshot_layout(dim).items()}
 
     def evolved(self) -> list[str]:
-        """Fluid properties checked for NaN every step (with the carried rates, stored_rates)."""
-        return ["x", "y", "u", "v", "p"]
+        """Fluid properties checked for NaN every step (with the carried rates, stored_rates):
+        positions and velocities of the configured dimension, and the pressure."""
+        return list(("x", "y", "z")[: self.dim]) + list(("u", "v", "w")[: self.dim]) + ["p"]
 
 
 def _expand(names: tuple[str, ...], dim: int) -> list[str]:

@@ -99,7 +99,6 @@ class WCSPH(Scheme):
         self.tensile = bool(tensile_correction)
         self.rho_from_p = bool(rho_from_p)
         self.clamp = bool(clamp_wall_pressure)
-        self.dim = 2
 
     # -- properties ----------------------------------------------------------------------------
     restart_fluid = ("arho",)
@@ -121,8 +120,7 @@ class WCSPH(Scheme):
 
     # -- parameters ----------------------------------------------------------------------------
     def configure(self, scene: Any) -> dict[str, Any]:
-        p = super().configure(scene)
-        self.dim = scene.dim
+        p = super().configure(scene)  # sets self.dim, which picks the 2D or 3D stages
         p.update(
             nu_scene=p["nu"],
             nu=p["nu"] if self.viscosity else 0.0,
@@ -194,4 +192,4 @@ class WCSPH(Scheme):
             advect(system, dt)  # with the midpoint correction
 
     def evolved(self) -> list[str]:
-        return ["x", "y", "z", "u", "v", "w", "rho", "p"]
+        return super().evolved()[:-1] + ["rho", "p"]
