@@ -129,19 +129,22 @@ class Param:
         return (v >= lo if lo_in else v > lo) and (v <= hi if hi_in else v < hi)
 
     def describe(self) -> str:
-        """The declaration in one line: default, unit, doc and range."""
-        default = (
-            "(derived)"
-            if self.default is None
-            else f"{self.default:g}"
-            if isinstance(self.default, float)
-            else str(self.default)
-        )
-        unit = f" {self.unit}" if self.unit else ""
-        valid = self.range or (
-            "{" + ", ".join(str(c) for c in self.choices) + "}" if self.choices else ""
-        )
-        return f"{self.flag:11s} {default + unit:16s} {self.doc}" + (f"; {valid}" if valid else "")
+        """The declaration in one line: flag, default and unit, doc and what is valid."""
+        if self.default is None:
+            default = "(derived)"
+        elif isinstance(self.default, float):
+            default = f"{self.default:g}"
+        else:
+            default = str(self.default)
+        if self.unit:
+            default += f" {self.unit}"
+        if self.range is not None:
+            valid = self.range
+        elif self.choices is not None:
+            valid = "{" + ", ".join(str(c) for c in self.choices) + "}"
+        else:
+            valid = ""
+        return f"{self.flag:11s} {default:16s} {self.doc}" + (f"; {valid}" if valid else "")
 
 
 def cell_volume(dx: float, dim: int) -> float:
