@@ -685,6 +685,14 @@ CATALOGUE: list[Entry] = [
         ValueError,
         "case 'taylor_green' has no parameter 'layers'",
     ),
+    E(
+        "case-scheme",
+        "cases",
+        "a scene for an unknown scheme",
+        lambda t: cases.get("poiseuille").make(nx=10, scheme="bogus"),
+        ValueError,
+        "unknown scheme 'bogus'",
+    ),
     E("case-dim", "cases", "dim = 4", lambda t: _tg(dim=4), ValueError, "dim must be one of 2, 3"),
     E(
         "case-dim-2d-only",

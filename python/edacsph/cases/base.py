@@ -213,7 +213,7 @@ class Case:
         return dict(self.scheme_defaults.get(str(scheme), {}))
 
     # -- building a scene ----------------------------------------------------------------------
-    def values(self, scheme: Any = None, **params: Any) -> SimpleNamespace:
+    def values(self, *, scheme: Any = None, **params: Any) -> SimpleNamespace:
         """Every parameter, validated against the declaration, defaults filled in; ``layers``
         (walls) from :meth:`wall_layers` unless given."""
         decl = self.parameters()
@@ -231,18 +231,27 @@ class Case:
         for name, p in decl.items():
             v = params.get(name, p.default)
             out[name] = None if v is None else p.check(v)
+        if scheme is not None and not isinstance(scheme, str):
+            from ..schemes import Scheme
+
+            if not isinstance(scheme, Scheme):
+                raise ValueError(f"scheme must be a scheme name or a Scheme, got {scheme!r}")
+        if isinstance(scheme, str):
+            from .. import schemes
+
+            schemes.get(scheme, **self.scheme_options(scheme))  # an unknown name fails here
         if self.walls and out["layers"] is None:
             out["layers"] = self.wall_layers(scheme, out["dim"])
         return SimpleNamespace(**out)
 
-    def make(self, scheme: Any = None, **params: Any) -> Scene:
+    def make(self, *, scheme: Any = None, **params: Any) -> Scene:
         """The scene for these parameters (declared defaults for the rest).
 
         ``scheme`` (a name or a :class:`~edacsph.schemes.Scheme`) is the scheme the scene is
         for: a case with walls asks it how many wall rows its kernel support needs (when
         ``layers`` is not given; without a scheme, the case's default scheme is asked).
         """
-        return self.build(self.values(scheme, **params))
+        return self.build(self.values(scheme=scheme, **params))
 
     def wall_layers(self, scheme: Any = None, dim: int = 2) -> int:
         """The wall rows ``scheme`` needs (default: the case's own scheme with its options)."""
