@@ -252,7 +252,10 @@ def edacsph_setup(case_name: str, scheme_name: str, nx: int, native: bool) -> di
     if not native:
         import inspect
 
-        accepted = inspect.signature(schemes.SCHEMES[scheme_name].__init__).parameters
+        cls = schemes.SCHEMES[scheme_name]
+        accepted = set(inspect.signature(cls.__init__).parameters)
+        if hasattr(cls, "option_table"):  # and the old spellings (alpha, beta) of its options
+            accepted |= {a for o in cls.option_table().values() for a in o.aliases}
         for k, v in {**COMMON, **MATCH.get((case_name, scheme_name), {})}.items():
             if k in accepted:
                 options.setdefault(k, v)

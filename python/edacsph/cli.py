@@ -13,6 +13,14 @@ import sys
 import time
 from typing import Any
 
+from ._scheme_flags import (
+    add_scheme_flags,
+    given_flags,
+    help_scheme,
+    scheme_flag_options,
+    with_case_options,
+)
+
 EXIT_BAD_INPUT = 2
 EXIT_BLOWUP = 3
 EXIT_OUTPUT = 4
@@ -50,11 +58,18 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} -h)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
+    """The parser; ``help_scheme``: list only this scheme's options in ``run --help``."""
     ap = _Parser(prog="edacsph", description="EDAC-SPH solver with a C++ core.")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    run = sub.add_parser("run", help="run a built-in case", description="Run a built-in case.")
+    run = sub.add_parser(
+        "run",
+        help="run a built-in case",
+        description="Run a built-in case. Each scheme option is a flag; "
+        "'edacsph run CASE --scheme S --help' lists the options of scheme S alone. "
+        "A case may set its own defaults for a scheme (see 'edacsph cases').",
+    )
     run.add_argument("case", help="case name (see 'edacsph cases')")
     run.add_argument("--scheme", help="scheme name (default: the case's own)")
     run.add_argument("--nx", type=_positive_int, help="particles across the reference length")
@@ -67,16 +82,6 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--pfreq", type=_positive_int, default=100, help="snapshot every N steps")
     run.add_argument("--max-steps", dest="max_steps", type=_nonneg_int, help="stop after N steps")
     run.add_argument("--threads", type=_positive_int, help="OpenMP threads")
-    run.add_argument("--kernel", help="kernel: cubic, quintic, wendland2, wendland4")
-    run.add_argument("--hdx", type=_positive_float, help="h/dx")
-    run.add_argument("--c0", type=_positive_float, help="artificial sound speed (default 10 U)")
-    run.add_argument("--alpha", type=_nonneg_float, help="EDAC alpha (nu_edac = alpha h c0/8)")
-    run.add_argument(
-        "--av-alpha",
-        type=_nonneg_float,
-        help="EDAC: Monaghan artificial viscosity in the momentum equation (0 = off)",
-    )
-    run.add_argument("--form", choices=["journal", "seed"], help="EDAC form")
     run.add_argument("--perturb", type=_nonneg_float, help="random lattice perturbation / dx")
     run.add_argument(
         "--fields",
@@ -100,6 +105,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_false",
         help="do not write the figures at the end of the run",
     )
+    add_scheme_flags(run, help_scheme)
 
     plot = sub.add_parser("plot", help="write the figures of a run directory")
     plot.add_argument("directory")
@@ -131,25 +137,18 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def _scheme_options(args: argparse.Namespace, scheme_cls: Any) -> dict[str, Any]:
-    wanted = dict(
-        kernel=args.kernel,
-        hdx=args.hdx,
-        c0=args.c0,
-        alpha=args.alpha,
-        form=args.form,
-        av_alpha=args.av_alpha,
-    )
-    accepted = inspect.signature(scheme_cls.__init__).parameters
-    out = {}
-    for k, v in wanted.items():
+def _case_args(args: argparse.Namespace, case: Any) -> dict[str, Any]:
+    """The case's make() arguments given as flags (--nx, --re, --perturb)."""
+    make_args: dict[str, Any] = {}
+    accepted = inspect.signature(case.make).parameters
+    for flag, key in (("nx", "nx"), ("re", "re"), ("perturb", "perturb")):
+        v = getattr(args, flag)
         if v is None:
             continue
-        if k not in accepted:
-            flag = k.replace("_", "-")
-            raise ValueError(f"scheme {scheme_cls.name!r} has no option --{flag}")
-        out[k] = v
-    return out
+        if key not in accepted:
+            raise ValueError(f"case {case.NAME!r} has no option --{flag}")
+        make_args[key] = v
+    return make_args
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -164,19 +163,11 @@ def _run(args: argparse.Namespace) -> int:
         raise ValueError(
             f"unknown scheme {scheme_name!r}; choose one of {', '.join(schemes.SCHEMES)}"
         )
-    options = cases.scheme_options(case, scheme_name)
-    options.update(_scheme_options(args, schemes.SCHEMES[scheme_name]))
-    scheme = schemes.get(scheme_name, **options)
-    make_args: dict[str, Any] = {}
-    accepted = inspect.signature(case.make).parameters
-    for flag, key in (("nx", "nx"), ("re", "re"), ("perturb", "perturb")):
-        v = getattr(args, flag)
-        if v is None:
-            continue
-        if key not in accepted:
-            raise ValueError(f"case {case.NAME!r} has no option --{flag}")
-        make_args[key] = v
-    if "layers" in accepted:
+    cls = schemes.SCHEMES[scheme_name]
+    flags = scheme_flag_options(args, cls)
+    scheme = cls(**with_case_options(cases.scheme_options(case, scheme_name), flags, cls))
+    make_args = _case_args(args, case)
+    if "layers" in inspect.signature(case.make).parameters:
         make_args["layers"] = scheme.wall_layers()
     scene = case.make(**make_args)
     tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
@@ -253,11 +244,8 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         raise ValueError(
             f"{args.restart_file} was written by scheme {snap.get('scheme')!r}, not {args.scheme!r}"
         )
-    fixed = [
-        f
-        for f in ("nx", "re", "dt", "kernel", "hdx", "c0", "alpha", "av_alpha", "form", "perturb")
-        if getattr(args, f) is not None
-    ]
+    fixed = [f for f in ("nx", "re", "dt", "perturb") if getattr(args, f) is not None]
+    fixed += list(given_flags(args))
     if fixed:
         flag = fixed[0].replace("_", "-")
         raise ValueError(f"--{flag} cannot change on restart (the snapshot fixes it)")
@@ -313,7 +301,7 @@ def _demo(args: argparse.Namespace) -> int:
 def main(argv: list[str] | None = None) -> int:
     from .simulation import BlowUpError, Interrupted, OutputError
 
-    args = build_parser().parse_args(argv)
+    args = build_parser(help_scheme(sys.argv[1:] if argv is None else argv)).parse_args(argv)
     try:
         return args.func(args)
     except BlowUpError as exc:

@@ -2,38 +2,126 @@
 
 from __future__ import annotations
 
-import inspect
+import copy
 import math
-from abc import ABC, abstractmethod
-from typing import Any
+from abc import ABCMeta, abstractmethod
+from typing import Any, ClassVar
 
-from ..kernels import Kernel
+from ..kernels import Kernel, canonical_name, kernel_names
+from .options import Option, bind_defaults
+
+#: options every scheme has (a scheme lists those it takes in its OPTIONS)
+KERNEL = Option(
+    "kernel",
+    str,
+    "smoothing kernel",
+    choices=tuple(kernel_names()),
+    convert=canonical_name,
+)
+HDX = Option(
+    "hdx", float, "smoothing length over particle spacing", lo=0.0, strict=True, what="hdx (h/dx)"
+)
+C0 = Option(
+    "c0",
+    float,
+    "artificial sound speed (default: c0_factor U)",
+    unit="L/T",
+    lo=0.0,
+    strict=True,
+    optional=True,
+)
+C0_FACTOR = Option("c0_factor", float, "c0 = c0_factor U when c0 is not given", lo=0.0, strict=True)
+ETA = Option(
+    "eta",
+    float,
+    "regulariser of 1/r^2 terms over h^2 (eta2 = eta h^2)",
+    lo=0.0,
+    strict=True,
+    what="eta (r^2 regulariser / h^2)",
+)
+COMMON = (KERNEL, HDX, C0, C0_FACTOR, ETA)
 
 
-class Scheme(ABC):
+class _SchemeMeta(ABCMeta):
+    """Builds a scheme from its checked options: old spellings mapped to the current names, every
+    value checked against the option's metadata (one ValueError naming scheme, option and value),
+    defaults filled in and recorded (``Scheme.options()``)."""
+
+    def __call__(cls, *args: Any, **kwargs: Any) -> Any:
+        options = cls.resolve_options(*args, **kwargs)
+        obj = super().__call__(**options)
+        obj._options = options
+        return obj
+
+
+class Scheme(metaclass=_SchemeMeta):
     """A scheme turns a scene into stages run on the C++ system.
 
-    Subclasses set ``name``, declare the particle properties they use (only those are allocated),
-    and implement :meth:`configure` (derive parameters from the scene), :meth:`evaluate` (the
-    rate stages) and :meth:`step` (one time step).
+    Subclasses set ``name``, declare their constructor's options in ``OPTIONS`` (see
+    :mod:`edacsph.schemes.options`), declare the particle properties they use (only those are
+    allocated), and implement :meth:`configure` (derive parameters from the scene),
+    :meth:`evaluate` (the rate stages) and :meth:`step` (one time step).
+
+    A scheme object holds its options only; :meth:`configured` returns a copy bound to one scene
+    (its derived parameters in ``p``), which is what a :class:`~edacsph.Simulation` runs, so one
+    scheme object can serve any number of simulations.
     """
 
     name: str = ""
+    #: the constructor's options (metadata); their defaults are the constructor's
+    OPTIONS: ClassVar[tuple[Option, ...]] = COMMON
+    _option_table: ClassVar[dict[str, Option]] = {}
 
-    def __new__(cls, *args: Any, **kwargs: Any) -> Scheme:
-        # Record the constructor arguments (defaults included): snapshots store them so that a
-        # restart rebuilds the same scheme.
-        obj = super().__new__(cls)
-        try:
-            bound = inspect.signature(cls.__init__).bind(obj, *args, **kwargs)
-        except TypeError as exc:
-            raise ValueError(f"scheme {cls.name!r}: {exc}") from None
-        bound.apply_defaults()
-        obj._options = {k: v for k, v in bound.arguments.items() if k != "self"}
-        return obj
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls._option_table = bind_defaults(cls, cls.OPTIONS)
+
+    @classmethod
+    def option_table(cls) -> dict[str, Option]:
+        """The options of this scheme by name, with their defaults."""
+        return dict(cls._option_table)
+
+    @classmethod
+    def resolve_options(cls, *args: Any, **kwargs: Any) -> dict[str, Any]:
+        """Constructor arguments as checked options in canonical form (current names and values,
+        defaults filled in), or ValueError naming the scheme, the option and the value."""
+        table = cls._option_table
+        where = f"scheme {cls.name!r}"
+        kw = cls.rename_options(kwargs)
+        names = list(table)
+        if len(args) > len(names):
+            raise ValueError(f"{where}: takes at most {len(names)} options, got {len(args)}")
+        for name, value in zip(names, args, strict=False):
+            if name in kw:
+                raise ValueError(f"{where}: option {name!r} given twice")
+            kw[name] = value
+        unknown = [k for k in kw if k not in table]
+        if unknown:
+            raise ValueError(
+                f"{where}: unexpected keyword argument {unknown[0]!r} "
+                f"(its options: {', '.join(names)})"
+            )
+        return {n: o.check(kw.get(n, o.default), where) for n, o in table.items()}
+
+    @classmethod
+    def rename_options(cls, kwargs: dict[str, Any]) -> dict[str, Any]:
+        """``kwargs`` with old spellings of option names replaced by the current ones (values
+        unchecked); ValueError when an option is given under two spellings."""
+        alias = {a: o.name for o in cls._option_table.values() for a in o.aliases}
+        kw: dict[str, Any] = {}
+        spelt: dict[str, str] = {}
+        for key, value in kwargs.items():
+            name = alias.get(key, key)
+            if name in kw:
+                raise ValueError(
+                    f"scheme {cls.name!r}: option {name!r} given twice "
+                    f"(as {spelt[name]!r} and {key!r})"
+                )
+            kw[name], spelt[name] = value, key
+        return kw
 
     def options(self) -> dict[str, Any]:
-        """The constructor arguments this scheme was built with (defaults included)."""
+        """The options this scheme was built with, current names, defaults included."""
         return dict(self._options)
 
     def __init__(
@@ -44,20 +132,21 @@ class Scheme(ABC):
         c0_factor: float = 10.0,
         eta: float = 0.01,
     ) -> None:
+        # the values are checked (resolve_options) before __init__ runs
         self.kernel = Kernel(kernel, 2)
-        if not (math.isfinite(hdx) and hdx > 0):
-            raise ValueError(f"hdx (h/dx) must be a positive number, got {hdx!r}")
-        if c0 is not None and not (math.isfinite(c0) and c0 > 0):
-            raise ValueError(f"c0 must be a positive number, got {c0!r}")
-        if not (math.isfinite(c0_factor) and c0_factor > 0):
-            raise ValueError(f"c0_factor must be a positive number, got {c0_factor!r}")
-        if not (math.isfinite(eta) and eta > 0):
-            raise ValueError(f"eta (r^2 regulariser / h^2) must be a positive number, got {eta!r}")
         self.eta = float(eta)
         self.hdx = float(hdx)
         self.c0_user = c0
         self.c0_factor = float(c0_factor)
         self.p: dict[str, Any] = {}
+
+    def configured(self, scene: Any) -> Scheme:
+        """A copy of this scheme configured for ``scene`` (``p`` holds its derived parameters);
+        this object is left as it is."""
+        bound = copy.copy(self)
+        bound.p = {}
+        bound.configure(scene)
+        return bound
 
     # -- declared by subclasses ---------------------------------------------------------------
     @abstractmethod
@@ -73,7 +162,8 @@ class Scheme(ABC):
         return int(math.ceil(self.kernel.support_factor * self.hdx - 1e-9))
 
     def configure(self, scene: Any) -> dict[str, Any]:
-        """Derive numerical parameters from the scene; returns them (stored in ``self.p``)."""
+        """Derive numerical parameters from the scene; returns them (stored in ``self.p``).
+        This binds the object to the scene: :meth:`configured` does it on a copy."""
         P = scene.params
         h = self.hdx * scene.dx
         c0 = self.c0_user if self.c0_user is not None else self.c0_factor * P["U"]
@@ -184,3 +274,6 @@ def _expand(names: tuple[str, ...], dim: int) -> list[str]:
         else:
             out.append(n)
     return out
+
+
+Scheme._option_table = bind_defaults(Scheme, Scheme.OPTIONS)

@@ -10,29 +10,66 @@ Two forms (``form=``):
     The published version, as the reference implementation does it: number density
     sigma = sum W with volumes V = 1/sigma and rho = m sigma as weights, inter-particle averaged
     pressure gradient and viscosity, pressure rate with rho_i/rho_j.
-``seed``
-    The preprint: rho = rho0 held constant, Monaghan's symmetric pressure gradient, Morris
+``preprint`` (old name ``seed``)
+    The 2015 preprint: rho = rho0 held constant, Monaghan's symmetric pressure gradient, Morris
     viscosity, and the Laplacian diffusion of p.
+
+The diffusion coefficient alpha is the option ``edac_alpha`` (old spelling ``alpha``, still
+accepted), so that it is not mistaken for the artificial viscosity's alpha (``av_alpha``).
 """
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
-from .base import Scheme
+from .base import C0, C0_FACTOR, ETA, HDX, KERNEL, Scheme
+from .options import Option
 
-FORMS = ("journal", "seed")
+FORMS = ("journal", "preprint")
+
+FORM = Option(
+    "form",
+    str,
+    "journal (published, number-density weights) or preprint (constant density)",
+    choices=FORMS,
+    value_aliases=(("seed", "preprint"),),
+    what="EDAC form",
+)
+EDAC_ALPHA = Option(
+    "edac_alpha",
+    float,
+    "pressure diffusion, nu_edac = edac_alpha h c0 / 8",
+    lo=0.0,
+    aliases=("alpha",),
+    what="edac_alpha (EDAC pressure diffusion)",
+)
+CLAMP = Option("clamp_wall_pressure", bool, "keep the Adami wall pressure >= 0 (free surfaces)")
+AV_ALPHA = Option(
+    "av_alpha", float, "Monaghan artificial viscosity alpha in the momentum equation", lo=0.0
+)
+PUSHES = Option(
+    "wall_pushes_only",
+    bool,
+    "fluid-wall pressure terms ignore the fluid's negative pressure (default: clamp_wall_pressure)",
+    optional=True,
+)
+PB_FACTOR = Option(
+    "pb_factor", float, "background pressure p_b = pb_factor rho0 c0^2 (0 = off)", lo=0.0
+)
+ALLOW_FREE_SURFACE = Option(
+    "allow_free_surface", bool, "run a free-surface scene anyway (to study the failure)"
+)
 
 
 class EDAC(Scheme):
     name = "edac"
     restart_fluid = ("ap",)
+    OPTIONS = (FORM, EDAC_ALPHA, KERNEL, HDX, C0, C0_FACTOR, CLAMP, ETA, AV_ALPHA, PUSHES)
 
     def __init__(
         self,
         form: str = "journal",
-        alpha: float = 0.5,
+        edac_alpha: float = 0.5,
         kernel: str = "quintic",
         hdx: float = 1.0,
         c0: float | None = None,
@@ -43,18 +80,12 @@ class EDAC(Scheme):
         wall_pushes_only: bool | None = None,
     ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
-        if form not in FORMS:
-            raise ValueError(f"unknown EDAC form {form!r}; choose one of {', '.join(FORMS)}")
-        if not (math.isfinite(alpha) and alpha >= 0):
-            raise ValueError(f"alpha (EDAC) must be a non-negative number, got {alpha!r}")
         self.form = form
         # journal form: rho = m sigma is a weight recomputed every evaluation (EDAC holds density
         # constant), so snapshots hold it for viewing only
         self.derived_fluid = ("rho",) if form == "journal" else ()
-        self.alpha = float(alpha)
+        self.alpha = float(edac_alpha)
         self.clamp = bool(clamp_wall_pressure)
-        if not (math.isfinite(av_alpha) and av_alpha >= 0):
-            raise ValueError(f"av_alpha must be a non-negative number, got {av_alpha!r}")
         self.av_alpha = float(av_alpha)
         # walls that cannot pull fluid go with walls whose pressure cannot be negative
         self.wall_pushes_only = self.clamp if wall_pushes_only is None else bool(wall_pushes_only)
@@ -125,11 +156,12 @@ class EDACTV(EDAC):
 
     name = "edac-tv"
     restart_fluid = ("ap", "a@hat*")
+    OPTIONS = (PB_FACTOR, EDAC_ALPHA, KERNEL, HDX, C0, C0_FACTOR, ETA, ALLOW_FREE_SURFACE)
 
     def __init__(
         self,
         pb_factor: float = 1.0,
-        alpha: float = 0.5,
+        edac_alpha: float = 0.5,
         kernel: str = "quintic",
         hdx: float = 1.0,
         c0: float | None = None,
@@ -138,11 +170,15 @@ class EDACTV(EDAC):
         allow_free_surface: bool = False,
     ) -> None:
         super().__init__(
-            form="journal", alpha=alpha, kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta
+            form="journal",
+            edac_alpha=edac_alpha,
+            kernel=kernel,
+            hdx=hdx,
+            c0=c0,
+            c0_factor=c0_factor,
+            eta=eta,
         )
         self.allow_free_surface = bool(allow_free_surface)
-        if not (math.isfinite(pb_factor) and pb_factor >= 0):
-            raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")
         self.pb_factor = float(pb_factor)
 
     def fluid_properties(self, dim: int) -> dict[str, float]:

@@ -34,10 +34,20 @@ produce a spurious push (missing neighbours), so :meth:`TVF.check_scene` refuses
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
-from .base import Scheme
+from .base import C0, C0_FACTOR, ETA, HDX, KERNEL, Scheme
+from .edac import ALLOW_FREE_SURFACE
+from .options import Option
+
+PB_FACTOR = Option(
+    "pb_factor", float, "background pressure p_b = pb_factor p0, p0 = rho0 c0^2 (0 = off)", lo=0.0
+)
+RECOMPUTE_WALL_SIGMA = Option(
+    "recompute_wall_sigma",
+    bool,
+    "sum the wall number density every evaluation instead of keeping 1/dx^D",
+)
 
 
 class TVF(Scheme):
@@ -49,10 +59,21 @@ class TVF(Scheme):
         examples; 0 switches the transport velocity off: particles then move with u)
     recompute_wall_sigma : sum the wall number density every evaluation (as EDAC) instead of
         keeping the lattice value 1/dx^D (default False, see the module notes)
-    kernel, hdx, c0, c0_factor : as for every scheme (c0 defaults to c0_factor * U)
+    allow_free_surface : run a scene flagged ``free_surface`` anyway (to study the failure)
+    kernel, hdx, c0, c0_factor, eta : as for every scheme (c0 defaults to c0_factor * U)
     """
 
     name = "tvf"
+    OPTIONS = (
+        PB_FACTOR,
+        KERNEL,
+        HDX,
+        C0,
+        C0_FACTOR,
+        RECOMPUTE_WALL_SIGMA,
+        ALLOW_FREE_SURFACE,
+        ETA,
+    )
 
     def __init__(
         self,
@@ -68,8 +89,6 @@ class TVF(Scheme):
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
         self.allow_free_surface = bool(allow_free_surface)
         self.recompute_wall_sigma = bool(recompute_wall_sigma)
-        if not (math.isfinite(pb_factor) and pb_factor >= 0):
-            raise ValueError(f"pb_factor must be a non-negative number, got {pb_factor!r}")
         self.pb_factor = float(pb_factor)
 
     restart_fluid = ("a@hat*",)

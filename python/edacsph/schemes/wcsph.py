@@ -33,23 +33,58 @@ therefore starts without its pressure field and goes through an acoustic transie
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 from .. import _core
-from .base import Scheme
+from .base import C0, C0_FACTOR, HDX, KERNEL, Scheme
+from .edac import CLAMP
+from .options import Option
 
 _VEL = ("u", "v", "w")
 
-
-def _finite(name: str, v: Any, lo: float = 0.0, strict: bool = False) -> float:
-    ok = isinstance(v, (int, float, np.floating)) and not isinstance(v, bool) and math.isfinite(v)
-    if not ok or (v <= lo if strict else v < lo):
-        rel = ">" if strict else ">="
-        raise ValueError(f"{name} must be a finite number {rel} {lo}, got {v!r}")
-    return float(v)
+OPTIONS = (
+    Option(
+        "av_alpha",
+        float,
+        "Monaghan artificial viscosity alpha",
+        lo=0.0,
+        aliases=("alpha",),
+        what="av_alpha (artificial viscosity)",
+    ),
+    Option(
+        "av_beta",
+        float,
+        "Monaghan artificial viscosity beta",
+        lo=0.0,
+        aliases=("beta",),
+        what="av_beta (artificial viscosity)",
+    ),
+    Option("gamma", float, "Tait exponent", lo=1.0, what="gamma (Tait exponent)"),
+    Option("viscosity", bool, "Morris laminar viscosity with the scene's nu (False: off)"),
+    Option("tensile_correction", bool, "Monaghan's artificial pressure (n = 4, W_ij/W(dx))"),
+    Option(
+        "delta",
+        float,
+        "delta-SPH density diffusion coefficient (0 = off; 0.1 is usual)",
+        lo=0.0,
+        what="delta (density diffusion)",
+    ),
+    Option(
+        "xsph",
+        float,
+        "XSPH epsilon of the advection velocity (0 = off)",
+        lo=0.0,
+        what="xsph (epsilon)",
+    ),
+    Option("rho_from_p", bool, "start from rho = Tait^-1(p) of the scene's pressure"),
+    CLAMP,
+    KERNEL,
+    HDX,
+    C0,
+    C0_FACTOR,
+)
 
 
 class WCSPH(Scheme):
@@ -57,7 +92,8 @@ class WCSPH(Scheme):
 
     Parameters
     ----------
-    alpha, beta : Monaghan artificial viscosity coefficients (0.1, 0).
+    av_alpha, av_beta : Monaghan artificial viscosity coefficients (0.1, 0); the old spellings
+        ``alpha``, ``beta`` are accepted.
     gamma : Tait exponent (7).
     viscosity : use the scene's nu in a Morris laminar viscous term (on when nu > 0); False turns
         it off whatever the scene says.
@@ -72,11 +108,12 @@ class WCSPH(Scheme):
     """
 
     name = "wcsph"
+    OPTIONS = OPTIONS
 
     def __init__(
         self,
-        alpha: float = 0.1,
-        beta: float = 0.0,
+        av_alpha: float = 0.1,
+        av_beta: float = 0.0,
         gamma: float = 7.0,
         viscosity: bool = True,
         tensile_correction: bool = False,
@@ -90,11 +127,11 @@ class WCSPH(Scheme):
         c0_factor: float = 10.0,
     ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor)
-        self.alpha = _finite("alpha (artificial viscosity)", alpha)
-        self.beta = _finite("beta (artificial viscosity)", beta)
-        self.gamma = _finite("gamma (Tait exponent)", gamma, 1.0)
-        self.delta = _finite("delta (density diffusion)", delta)
-        self.xsph = _finite("xsph (epsilon)", xsph)
+        self.alpha = float(av_alpha)
+        self.beta = float(av_beta)
+        self.gamma = float(gamma)
+        self.delta = float(delta)
+        self.xsph = float(xsph)
         self.viscosity = bool(viscosity)
         self.tensile = bool(tensile_correction)
         self.rho_from_p = bool(rho_from_p)
