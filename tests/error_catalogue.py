@@ -114,6 +114,21 @@ def _old_version(tmp):
     edacsph.Simulation.restart(snap, tf=1.0)
 
 
+def _edited_numerics(tmp):
+    import json
+
+    import h5py
+
+    d = tmp / "run"
+    edacsph.Simulation(_tg(), "edac-tv", tf=1e-3, output_dir=d).run()
+    snap = sorted(d.glob("*.h5"))[-1]
+    with h5py.File(snap, "r+") as f:
+        numerics = json.loads(f.attrs["numerics"])
+        numerics["h"] *= 1.5
+        f.attrs["numerics"] = json.dumps(numerics)
+    edacsph.Simulation.restart(snap, tf=1.0)
+
+
 def _fluid_in_wall():
     s = _channel()
     s.fluid.y[0] = s.wall.y[0] + 0.1 * s.dx
@@ -682,6 +697,14 @@ CATALOGUE: list[Entry] = [
         _old_version,
         ValueError,
         "format version 99",
+    ),
+    E(
+        "restart-numerics",
+        "Simulation.restart",
+        "derived parameters that its scene and options do not give",
+        _edited_numerics,
+        ValueError,
+        "cannot be restarted exactly",
     ),
     # --- cases ---------------------------------------------------------------------------------
     E(

@@ -13,33 +13,13 @@ import numpy as np
 
 from . import _core
 from . import schemes as _schemes
-from .io.hdf5 import FORMAT_VERSION, snapshot_name, write_snapshot
+from .io.hdf5 import RESTARTABLE_FORMATS, snapshot_name, write_snapshot
 from .io.xdmf import write_xdmf
 from .progress import Progress
 from .scene import Scene
 
-# Parameters a scheme derives (not part of the scene): dropped when a scene is rebuilt from a file.
-_NUMERICAL_KEYS = {
-    "h",
-    "dx",
-    "c0",
-    "kernel",
-    "hdx",
-    "eta",
-    "eta2",
-    "scheme_options",
-    "dt",
-    "form",
-    "alpha",
-    "clamp_wall_pressure",
-    "nu_edac",
-    "pb",
-    "pb_factor",
-    "av_alpha",
-    "wall_pushes_only",
-    "single_precision_rates",
-    "rate_bits",
-}
+# Run settings recorded among the derived parameters (``numerics``) beside the scheme's own
+_RUN_KEYS = ("dt", "single_precision_rates", "rate_bits")
 
 
 class BlowUpError(RuntimeError):
@@ -86,6 +66,13 @@ class Simulation:
     output_fields, output_float32, xdmf : what a snapshot holds (``docs/output.md``)
     single_precision_rates, rate_bits : the rates carried between steps are float32 values of
         ``rate_bits`` significant bits (default 16; 24 is plain float32); False keeps float64
+    **scheme_options : the scheme's options, when ``scheme`` is a name
+
+    Three sets of parameters are kept apart: ``scene.params`` (the physics, never changed by a
+    run), the scheme's options (``scheme_options``) and the parameters derived from both
+    (``numerics``: h, c0, eta2, nu_edac, ..., and dt). The simulation runs its own copy of the
+    scheme, configured for its scene (``Scheme.configured``): a scheme object passed in is left
+    as it is and can serve other simulations.
     """
 
     def __init__(
@@ -110,7 +97,7 @@ class Simulation:
         **scheme_options: Any,
     ) -> None:
         self.scene = scene
-        self.scheme = _schemes.get(scheme, **scheme_options)
+        template = _schemes.get(scheme, **scheme_options)
         if not (isinstance(tf, (int, float)) and math.isfinite(tf) and tf >= 0):
             raise ValueError(f"tf must be a non-negative finite number, got {tf!r}")
         if not isinstance(pfreq, int) or pfreq < 1:
@@ -138,12 +125,13 @@ class Simulation:
         self.xdmf = bool(xdmf)
         self.t = 0.0
         self.step_count = 0
-        self.scheme.check_scene(scene)
-        self.params = self.scheme.configure(scene)
+        template.check_scene(scene)
+        self.scheme = template.configured(scene)
         self.dt = self.scheme.stable_dt(scene) if dt is None else float(dt)
         if not (math.isfinite(self.dt) and self.dt > 0):
             raise ValueError(f"dt must be a positive finite number, got {dt!r}")
-        self.params["dt"] = self.dt
+        self.numerics: dict[str, Any] = dict(self.scheme.p)
+        self.numerics["dt"] = self.dt
         # Carried rates rounded to rate_bits significant bits of a float32 (see _round_rates):
         # exact restarts from snapshots of up to 22 bytes a particle less; False keeps them in
         # float64.
@@ -155,8 +143,8 @@ class Simulation:
         if bits is None or not 2 <= bits <= 24:
             raise ValueError(f"rate_bits must be an integer in [2, 24], got {rate_bits!r}")
         self.rate_bits = int(bits)
-        self.params["single_precision_rates"] = self.single_precision_rates
-        self.params["rate_bits"] = self.rate_bits
+        self.numerics["single_precision_rates"] = self.single_precision_rates
+        self.numerics["rate_bits"] = self.rate_bits
         self._allocate()
         if self.output_fields is not None:
             known = set().union(*(pa.properties for pa in scene.arrays().values()))
@@ -191,8 +179,10 @@ class Simulation:
     ) -> Simulation:
         """Continue a run from a snapshot written by :meth:`write`.
 
-        The scene, the scheme (with its options), the time step and every stored rate come from
-        the file; the result at any later step is bitwise that of the uninterrupted run.
+        The scene (with its parameters), the scheme (with its options), the time step and every
+        stored rate come from the file; the other derived parameters are derived again and must
+        be those the file records. The result at any later step is bitwise that of the
+        uninterrupted run. Snapshots of format 2 (parameters merged) are read too.
         """
         from .io.hdf5 import read_snapshot
         from .particles import ParticleArray
@@ -206,44 +196,51 @@ class Simulation:
                 f"{path}: written with selected fields or float32, so it lacks the "
                 "full integrator state; it cannot be restarted exactly"
             )
-        if snap.get("format_version") != FORMAT_VERSION:
+        if snap.get("format_version") not in RESTARTABLE_FORMATS:
             raise ValueError(
-                f"{path}: snapshot format version {snap.get('format_version')} is "
-                f"not {FORMAT_VERSION}; it cannot be restarted by this version"
+                f"{path}: snapshot format version {snap.get('format_version')} is not one of "
+                f"{', '.join(map(str, RESTARTABLE_FORMATS))}; it cannot be restarted by this version"
             )
-        params = snap["params"]
         arrays = {}
         for name, props in snap["arrays"].items():
             pa = ParticleArray(name, dim=int(snap["dim"]), n=len(next(iter(props.values()))))
             for prop, values in props.items():
-                if prop == "h":  # a constant written for readers; the run takes h from params
+                if prop == "h":  # a constant written for readers; the run takes h from numerics
                     continue
                 pa.add_property(prop, values)
             arrays[name] = pa
         if "fluid" not in arrays:
             raise ValueError(f"{path}: snapshot has no fluid particles")
-        scene_params = {k: v for k, v in params.items() if k not in _NUMERICAL_KEYS}
+        template = _schemes.get(str(snap["scheme"]), **snap_scheme_options(snap))
+        # format 2 merged the scene's and the derived parameters in ``params``
+        legacy = not snap.get("numerics")
+        params = snap["params"]
+        numerics = params if legacy else snap["numerics"]
         scene = Scene(
             str(snap["case"]),
             int(snap["dim"]),
             snap["lo"],
             snap["hi"],
             [bool(v) for v in snap["periodic"]],
-            float(params["dx"]),
+            float(numerics["dx"]),
             arrays["fluid"],
             arrays.get("wall"),
-            scene_params,
+            dict(params),
         )
-        scheme = _schemes.get(str(snap["scheme"]), **params.get("scheme_options", {}))
+        bound = template.configured(scene)
+        if legacy:
+            scene.params = _scene_params_of_merged(params, bound.p)
+            bound = template.configured(scene)
+        _check_numerics(path, numerics, bound.p)
         return cls(
             scene,
-            scheme,
+            template,
             tf=tf,
-            dt=float(params["dt"]),
+            dt=float(numerics["dt"]),
             output_dir=output_dir,
-            single_precision_rates=bool(params.get("single_precision_rates", False)),
+            single_precision_rates=bool(numerics.get("single_precision_rates", False)),
             # format-2 snapshots written before rate_bits carried plain float32 rates
-            rate_bits=int(params.get("rate_bits", 24)),
+            rate_bits=int(numerics.get("rate_bits", 24)),
             _restart=snap,
             **kwargs,
         )
@@ -305,7 +302,7 @@ class Simulation:
         sc = self.scene
         cls = _core.System2D if sc.dim == 2 else _core.System3D
         wall = sc.wall.core if sc.wall is not None and len(sc.wall) else None
-        radius = self.scheme.kernel.radius(self.params["h"])
+        radius = self.scheme.kernel.radius(self.numerics["h"])
         for a, per in enumerate(sc.periodic):
             length = sc.hi[a] - sc.lo[a]
             if per and radius > 0.5 * length:
@@ -320,7 +317,7 @@ class Simulation:
             list(sc.hi),
             sc.periodic,
             self.scheme.kernel.kind,
-            self.params["h"],
+            self.numerics["h"],
         )
 
     def _prepare_output(self) -> None:
@@ -333,12 +330,23 @@ class Simulation:
         except OSError as exc:
             raise ValueError(f"output directory {d} is not writable: {exc}") from None
 
-    # -- output --------------------------------------------------------------------------------
-    def all_params(self) -> dict[str, Any]:
-        out = {k: v for k, v in self.scene.params.items()}
-        out.update(self.params)
-        return out
+    # -- parameters ----------------------------------------------------------------------------
+    @property
+    def params(self) -> dict[str, Any]:
+        """The derived parameters (``numerics``); the scene's are ``scene.params``."""
+        return self.numerics
 
+    @property
+    def scheme_options(self) -> dict[str, Any]:
+        """The options of the scheme this simulation runs (current names, defaults included)."""
+        return self.scheme.options()
+
+    def all_params(self) -> dict[str, Any]:
+        """Every parameter by name, for display: the derived ones and the scene's, the scene's
+        value where a name is in both. Snapshots write them apart (``docs/output.md``)."""
+        return {**self.numerics, **self.scene.params}
+
+    # -- output --------------------------------------------------------------------------------
     def write(self) -> Path | None:
         if self.output_dir is None:
             return None
@@ -352,9 +360,11 @@ class Simulation:
                 dim=sc.dim,
                 scheme=self.scheme.name,
                 case=sc.case,
-                params=self.all_params(),
+                params=sc.params,
+                scheme_options=self.scheme.options(),
+                numerics=self.numerics,
                 arrays=sc.arrays(),
-                constants=dict(h=float(self.params["h"])) if self.output_fields is None else None,
+                constants=dict(h=float(self.numerics["h"])) if self.output_fields is None else None,
                 extra_attrs=dict(
                     lo=np.asarray(sc.lo),
                     hi=np.asarray(sc.hi),
@@ -466,6 +476,35 @@ class Simulation:
 
 class Interrupted(RuntimeError):
     """The run was stopped by SIGINT or SIGTERM after writing a final snapshot."""
+
+
+def snap_scheme_options(snap: dict[str, Any]) -> dict[str, Any]:
+    """The scheme options a snapshot records (format 2: inside ``params``), as written: old
+    spellings are resolved by the scheme's constructor."""
+    return dict(snap.get("scheme_options") or snap["params"].get("scheme_options", {}))
+
+
+def _scene_params_of_merged(merged: dict[str, Any], derived: dict[str, Any]) -> dict[str, Any]:
+    """The scene's parameters out of a format-2 ``params``, which merged the scene's parameters,
+    the scheme's derived ones (``derived``: what its configure() returns, by name) and the run's
+    settings. The scene's rho0, nu and g were copied among the derived ones; WCSPH replaced nu by
+    the viscosity it applies and kept the scene's as ``nu_scene``."""
+    drop = (set(derived) - {"rho0", "nu", "g"}) | set(_RUN_KEYS) | {"scheme_options"}
+    scene = {k: v for k, v in merged.items() if k not in drop}
+    if "nu_scene" in merged:
+        scene["nu"] = merged["nu_scene"]
+    return scene
+
+
+def _check_numerics(path: Any, stored: dict[str, Any], derived: dict[str, Any]) -> None:
+    """A restart derives its parameters again from the scene and the scheme options: they must be
+    the numbers the snapshot's run used, or the continuation would not be that run."""
+    for key, value in derived.items():
+        if key in stored and not isinstance(value, str) and stored[key] != value:
+            raise ValueError(
+                f"{path}: the snapshot's run used {key} = {stored[key]!r}, but its scene and "
+                f"scheme options give {value!r} in this version; it cannot be restarted exactly"
+            )
 
 
 def _install_stop_handlers(stop: list[str]) -> Any:

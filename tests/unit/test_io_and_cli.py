@@ -24,12 +24,15 @@ def test_snapshot_layout_contract(tmp_path):
     assert snaps[0].name == "couette_000000.h5"
     assert len(snaps) == info.steps // 10 + 1 + (info.steps % 10 != 0)
     with h5py.File(snaps[-1], "r") as f:
-        for key in ("t", "step", "dim", "scheme", "case", "params"):
+        for key in ("t", "step", "dim", "scheme", "case", "params", "scheme_options", "numerics"):
             assert key in f.attrs
         assert f.attrs["step"] == info.steps and np.isclose(f.attrs["t"], 1.0)
         assert f.attrs["dim"] == 2 and f.attrs["scheme"] == "edac" and f.attrs["case"] == "couette"
-        params = json.loads(f.attrs["params"])
-        for key in ("nu", "rho0", "c0", "h", "dx", "U", "dt", "nu_edac"):
+        # the scene's parameters, the scheme's options and the derived numbers, apart
+        assert json.loads(f.attrs["params"]) == scene.params
+        assert json.loads(f.attrs["scheme_options"]) == sim.scheme.options()
+        params = json.loads(f.attrs["numerics"])
+        for key in ("nu", "rho0", "c0", "h", "dx", "dt", "nu_edac"):
             assert key in params, key
         assert set(f.keys()) == {"fluid", "wall"}
         for name in ("x", "y", "u", "v", "p", "rho", "m", "h"):

@@ -3,6 +3,8 @@ as the uninterrupted run."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import h5py
 import numpy as np
 import pytest
@@ -18,23 +20,33 @@ SETUPS = [
     ("dam_break", "edac", dict(nx=6), dict(hdx=1.3, clamp_wall_pressure=True)),
     ("cavity", "tvf", dict(nx=10), {}),
     ("poiseuille", "wcsph", dict(nx=8, layers=3), {}),
+    ("poiseuille", "wcsph", dict(nx=8, layers=3), dict(viscosity=False, delta=0.1)),
     ("taylor_green", "wcsph", dict(nx=12), {}),
+    ("taylor_green", "tvf", dict(nx=12), dict(pb_factor=0.5)),
 ]
 
 
-@pytest.mark.parametrize("case,scheme,make,opts", SETUPS, ids=[f"{s[0]}-{s[1]}" for s in SETUPS])
+@pytest.mark.parametrize(
+    "case,scheme,make,opts", SETUPS, ids=[f"{s[0]}-{s[1]}-{len(s[3])}" for s in SETUPS]
+)
 def test_restart_is_bitwise(tmp_path, case, scheme, make, opts):
     mod = cases.get(case)
     full = tmp_path / "full"
     sim = edacsph.Simulation(
-        mod.make(**make), scheme, tf=1e3, max_steps=60, output_dir=full, pfreq=20, **opts
+        mod.make(**make), scheme, tf=1e6, max_steps=60, output_dir=full, pfreq=20, **opts
     )
     sim.run()
     snaps = list_snapshots(full)
     start = [p for p in snaps if read_snapshot(p)["step"] == 20][0]
     part = tmp_path / "part"
-    sim2 = edacsph.Simulation.restart(start, tf=1e3, max_steps=60, output_dir=part, pfreq=20)
+    sim2 = edacsph.Simulation.restart(start, tf=1e6, max_steps=60, output_dir=part, pfreq=20)
     assert sim2.step_count == 20 and sim2.scheme.name == scheme
+    # what was written is restored, each set apart: the scene's parameters exactly as the scene
+    # had them (WCSPH's viscosity=False does not zero the scene's nu), the scheme's options and
+    # the derived parameters
+    assert sim2.scene.params == sim.scene.params
+    assert sim2.scheme.options() == sim.scheme.options()
+    assert sim2.numerics == sim.numerics
     sim2.run()
     a, b = read_snapshot(snaps[-1]), read_snapshot(list_snapshots(part)[-1])
     assert a["step"] == b["step"] == 60 and a["t"] == b["t"]
@@ -124,3 +136,92 @@ def test_cli_restart(tmp_path, capsys):
     truncated.write_bytes(snap.read_bytes()[:2000])
     assert cli.main(["run", "couette", "--restart-file", str(truncated)]) == 2
     assert "not a readable HDF5" in capsys.readouterr().err
+
+
+def test_one_scheme_object_serves_two_simulations():
+    """The second Simulation must not change the first's scheme (gravity, sound speed, nu)."""
+    scheme = edacsph.schemes.WCSPH(av_alpha=0.05)
+    before = scheme.options()
+
+    def channel():
+        return cases.get("poiseuille").make(nx=8, layers=3)
+
+    first = edacsph.Simulation(channel(), scheme, tf=1e3, max_steps=10)
+    other = cases.get("dam_break").make(nx=6)
+    second = edacsph.Simulation(other, scheme, tf=1e3, max_steps=10)
+    assert first.scheme is not second.scheme and scheme.p == {} and scheme.options() == before
+    assert first.scheme.p["g"] != second.scheme.p["g"]
+    first.run()
+    alone = edacsph.Simulation(
+        channel(), edacsph.schemes.WCSPH(av_alpha=0.05), tf=1e3, max_steps=10
+    )
+    alone.run()
+    for prop in first.scene.fluid.properties:
+        np.testing.assert_array_equal(first.scene.fluid[prop], alone.scene.fluid[prop], prop)
+
+
+FORMAT2 = Path(__file__).resolve().parents[1] / "data" / "format2"
+
+
+@pytest.mark.parametrize(
+    "tag,case,make,scheme,opts",
+    [
+        ("wcsph_noviscosity", "poiseuille", dict(nx=6, layers=3), "wcsph", dict(viscosity=False)),
+        (
+            "edac_seed",
+            "taylor_green",
+            dict(nx=8, perturb=0.1),
+            "edac",
+            dict(form="seed", alpha=0.4),
+        ),
+    ],
+)
+def test_format2_snapshot_restarts(tmp_path, tag, case, make, scheme, opts):
+    """Snapshots of format 2 (scene, scheme and derived parameters merged in ``params``, old
+    option names and values) written by the version before: tests/data/format2/make_format2.py."""
+    start = FORMAT2 / f"{tag}_000010.h5"
+    fresh = cases.get(case).make(**make)
+    sim = edacsph.Simulation.restart(start, tf=1e3, max_steps=20, output_dir=tmp_path / "a")
+    assert sim.step_count == 10
+    assert sim.scene.params == fresh.params  # nu is the scene's, no scheme keys leak in
+    assert sim.scheme.options() == type(sim.scheme)(**opts).options()
+    legacy = read_snapshot(start)["params"]
+    assert sim.dt == legacy["dt"] and sim.rate_bits == legacy["rate_bits"]
+    sim.run()
+    # continued once more through a snapshot of the current format: the same bits
+    mid = edacsph.Simulation.restart(start, tf=1e3, max_steps=15, output_dir=tmp_path / "b")
+    mid.run()
+    again = edacsph.Simulation.restart(
+        list_snapshots(tmp_path / "b")[-1], tf=1e3, max_steps=20, output_dir=tmp_path / "c"
+    )
+    again.run()
+    assert again.scene.params == fresh.params
+    for prop in sim.scene.fluid.properties:
+        np.testing.assert_array_equal(sim.scene.fluid[prop], again.scene.fluid[prop], prop)
+    # where this build reproduces the old run's bits (same arithmetic: same machine and build
+    # flags), the restart continues it bitwise
+    ref = edacsph.Simulation(cases.get(case).make(**make), scheme, tf=1e3, max_steps=10, **opts)
+    ref.run()
+    old10 = read_snapshot(start)["arrays"]["fluid"]
+    if not all(np.array_equal(np.sort(old10[k]), np.sort(ref.scene.fluid[k])) for k in ("x", "u")):
+        pytest.skip("this build's arithmetic differs from the one that wrote the snapshots")
+    old20 = read_snapshot(FORMAT2 / f"{tag}_000020.h5")["arrays"]["fluid"]
+    new20 = read_snapshot(list_snapshots(tmp_path / "a")[-1])["arrays"]["fluid"]
+    for prop, values in old20.items():
+        np.testing.assert_array_equal(values, new20[prop], err_msg=prop)
+
+
+def test_restart_refuses_numerics_that_do_not_follow(tmp_path):
+    sim = edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10), "edac-tv", tf=1e3, max_steps=2, output_dir=tmp_path
+    )
+    sim.run()
+    snap = list_snapshots(tmp_path)[-1]
+    import json
+
+    with h5py.File(snap, "r+") as f:
+        numerics = json.loads(f.attrs["numerics"])
+        numerics["c0"] *= 2
+        f.attrs["numerics"] = json.dumps(numerics)
+    with pytest.raises(ValueError, match="used c0 = .* cannot be restarted exactly"):
+        edacsph.Simulation.restart(snap, tf=1.0)

@@ -161,9 +161,8 @@ def test_cli_flag_reaches_the_run(tmp_path):
     argv = ["run", "poiseuille", "--nx", "6", "--scheme", "wcsph", "--no-viscosity", "--delta"]
     assert cli.main([*argv, "0.1", "--max-steps", "2", "-d", str(d), "-q", "--no-plots"]) == 0
     snap = edacsph.io.read_snapshot(edacsph.io.list_snapshots(d)[-1])
-    options = snap["params"]["scheme_options"]
-    assert options["viscosity"] is False and options["delta"] == 0.1
-    assert snap["params"]["nu"] == 0.0 and snap["params"]["nu_scene"] > 0
+    assert snap["scheme_options"]["viscosity"] is False and snap["scheme_options"]["delta"] == 0.1
+    assert snap["numerics"]["nu"] == 0.0 and snap["params"]["nu"] > 0
 
 
 def test_docs_tables_match_the_metadata():

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from ..data import ghia1982
-from ..io.hdf5 import list_snapshots, read_snapshot
+from ..io.hdf5 import list_snapshots, read_snapshot, snapshot_params
 from .interpolate import interpolate_arrays
 
 __all__ = [
@@ -71,7 +71,7 @@ def centreline_profiles(
 
 def _snapshot_profile(path: os.PathLike, s: Any, names: Any) -> tuple[float, dict[str, Any]]:
     snap = read_snapshot(path)
-    P = snap["params"]
+    P = snapshot_params(snap)
     for key in ("h", "kernel", "L", "U"):
         if key not in P:
             raise ValueError(f"{path}: snapshot params lack {key!r} (not a cavity run?)")

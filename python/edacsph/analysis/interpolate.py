@@ -158,13 +158,14 @@ def vorticity(snap: Mapping[str, Any]) -> np.ndarray:
     omega_i = sum_j V_j [(v_j - v_i) dW/dx_i - (u_j - u_i) dW/dy_i] over fluid neighbours,
     V_j = m_j/rho_j, minimum image on periodic axes. Near walls and free surfaces the truncated
     support biases it (no correction is applied)."""
+    from ..io.hdf5 import snapshot_params
     from ..kernels import Kernel
     from ..neighbors import find_neighbors
 
     if snap.get("dim", 2) != 2:
         raise ValueError("vorticity: 2D snapshots only")
     f = snap["arrays"]["fluid"]
-    P = snap["params"]
+    P = snapshot_params(snap)
     k = Kernel(P.get("kernel", "quintic"), 2)
     h = float(P["h"])
     pts = np.column_stack([f["x"], f["y"]])

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ..io.hdf5 import list_snapshots, read_snapshot
+from ..io.hdf5 import list_snapshots, read_snapshot, snapshot_params
 
 __all__ = ["plot_field", "plot_run", "field_values", "case_comparison", "animate_run"]
 
@@ -53,7 +53,7 @@ def plot_field(
     vals = field_values(snap, quantity)
     fig = _figure(6.4, 5.0)
     ax = fig.add_subplot(111)
-    dx = snap["params"].get("dx", 0.02)
+    dx = snapshot_params(snap).get("dx", 0.02)
     span = max(np.ptp(f["x"]), np.ptp(f["y"]), dx)
     size = max(0.5, 4.0 * (dx / span) * 100) ** 2 / 4
     if show_walls and "wall" in snap["arrays"]:
@@ -85,7 +85,7 @@ def _taylor_green(files: list[Path], out: Path) -> Path:
     from ..cases import taylor_green as tg
 
     snaps = _series(files)
-    P = snaps[0]["params"]
+    P = snapshot_params(snaps[0])
     t = np.array([s["t"] for s in snaps])
     umax = np.array(
         [np.hypot(s["arrays"]["fluid"]["u"], s["arrays"]["fluid"]["v"]).max() for s in snaps]
@@ -108,7 +108,7 @@ def _channel(files: list[Path], out: Path) -> Path:
 
     snaps = _series(files)
     case = snaps[0]["case"]
-    P = snaps[0]["params"]
+    P = snapshot_params(snaps[0])
     pick = (
         snaps
         if len(snaps) <= 6
@@ -145,7 +145,7 @@ def _dam_break(files: list[Path], out: Path) -> Path:
     from ..cases import dam_break as db
 
     snaps = _series(files)
-    P = snaps[0]["params"]
+    P = snapshot_params(snaps[0])
     T = [s["t"] * np.sqrt(2 * P["gravity"] / P["W"]) for s in snaps]
     Z = [(s["arrays"]["fluid"]["x"].max() + 0.5 * P["dx"]) / P["W"] for s in snaps]
     fig = _figure()

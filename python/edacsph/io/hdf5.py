@@ -1,8 +1,10 @@
 """HDF5 snapshots: one file per output time, written atomically.
 
 Layout (see docs/output.md): root attributes ``t``, ``step``, ``dim``, ``scheme``, ``case``,
-``params`` (JSON), ``format_version``; one group per particle array (``fluid``, ``wall``) holding a
-1-D float64 dataset per property.
+``params`` (JSON: the scene's parameters), ``scheme_options`` (JSON: the scheme's options),
+``numerics`` (JSON: the parameters the scheme and run derive: h, c0, dt, ...),
+``format_version``; one group per particle array (``fluid``, ``wall``) holding a 1-D dataset per
+property.
 """
 
 from __future__ import annotations
@@ -17,7 +19,13 @@ import h5py
 import numpy as np
 
 # 2: stored rates and recomputed fields in float32, the journal-form EDAC density left out
-FORMAT_VERSION = 2
+# 3: ``params`` holds the scene's parameters only; ``scheme_options`` and ``numerics`` beside it
+#    (format 2 merged all three into ``params``)
+FORMAT_VERSION = 3
+#: the format versions a restart reads
+RESTARTABLE_FORMATS = (2, 3)
+#: JSON attributes besides ``params`` (absent from format 2)
+_JSON_ATTRS = ("scheme_options", "numerics")
 _SNAP = re.compile(r"^(?P<case>.+)_(?P<step>\d{6,})\.h5$")
 
 
@@ -40,6 +48,8 @@ def write_snapshot(
     float32: bool = False,
     restartable: bool | None = None,
     constants: dict[str, float] | None = None,
+    scheme_options: dict[str, Any] | None = None,
+    numerics: dict[str, Any] | None = None,
 ) -> Path:
     """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
     rename): a reader never sees a partial file under the final name.
@@ -51,7 +61,9 @@ def write_snapshot(
     ``restartable`` is recorded as an attribute (default: True only for all fields in float64).
     ``constants``: values shared by every particle (the smoothing length ``h``), written as
     datasets of their own in every group (they compress to almost nothing) unless the array
-    has the property itself.
+    has the property itself. ``params`` are the scene's parameters, ``scheme_options`` the
+    scheme's options and ``numerics`` the derived parameters (h, c0, dt, ...): each its own JSON
+    attribute (docs/output.md).
     """
     if restartable is None:
         restartable = fields is None and not float32
@@ -66,7 +78,7 @@ def write_snapshot(
             f.attrs["dim"] = int(dim)
             f.attrs["scheme"] = str(scheme)
             f.attrs["case"] = str(case)
-            f.attrs["params"] = json.dumps(params, sort_keys=True, default=_jsonable)
+            _write_json_attrs(f, params=params, scheme_options=scheme_options, numerics=numerics)
             f.attrs["format_version"] = FORMAT_VERSION
             f.attrs["restartable"] = int(bool(restartable) and not float32)
             for k, v in (extra_attrs or {}).items():
@@ -120,8 +132,9 @@ def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> None:
 
 
 def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:
-    """Read a snapshot into a dict: attributes, ``params`` decoded, and ``arrays`` as
-    {name: {prop: ndarray}}."""
+    """Read a snapshot into a dict: attributes, ``params``, ``scheme_options`` and ``numerics``
+    decoded (the last two empty dicts for format 2, whose ``params`` held all three), and
+    ``arrays`` as {name: {prop: ndarray}}."""
     path = Path(path)
     try:
         f = h5py.File(path, "r")
@@ -131,11 +144,30 @@ def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:
         out: dict[str, Any] = {k: _plain(v) for k, v in f.attrs.items()}
         if "params" not in out or "t" not in out:
             raise ValueError(f"{path}: not an edacsph snapshot (missing root attributes)")
-        out["params"] = json.loads(out["params"])
+        _decode_json_attrs(out)
         out["arrays"] = {
             name: {k: np.asarray(ds) for k, ds in grp.items()} for name, grp in f.items()
         }
     return out
+
+
+def _write_json_attrs(f: h5py.File, **attrs: dict[str, Any] | None) -> None:
+    for name, value in attrs.items():
+        if value is not None:
+            f.attrs[name] = json.dumps(value, sort_keys=True, default=_jsonable)
+
+
+def _decode_json_attrs(out: dict[str, Any]) -> None:
+    out["params"] = json.loads(out["params"])
+    for name in _JSON_ATTRS:
+        out[name] = json.loads(out[name]) if name in out else {}
+
+
+def snapshot_params(snap: dict[str, Any]) -> dict[str, Any]:
+    """Every parameter of a snapshot read by :func:`read_snapshot`, by name: the derived ones
+    (``numerics``: h, dx, c0, kernel, dt, ...) and the scene's (``params``), the scene's value
+    where a name is in both (WCSPH's ``nu`` is 0 in ``numerics`` when its viscosity is off)."""
+    return {**snap.get("numerics", {}), **snap["params"]}
 
 
 def list_snapshots(directory: str | os.PathLike) -> list[Path]:

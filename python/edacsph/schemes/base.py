@@ -178,7 +178,6 @@ class Scheme(metaclass=_SchemeMeta):
             hdx=self.hdx,
             eta=self.eta,
             eta2=self.eta * h * h,
-            scheme_options=self.options(),
         )
         return self.p
 
