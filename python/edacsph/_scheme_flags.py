@@ -1,5 +1,5 @@
-"""The scheme half of ``edacsph run``: flags built from the schemes' option metadata and their
-values for the chosen scheme.
+"""The scheme half of ``edacsph run``: flags built from the schemes' option metadata, their values
+for the chosen scheme, and the check that a restart's flags agree with its snapshot.
 
 Every option of every scheme is a flag (``--name-with-dashes``; booleans also ``--no-name``); an
 option two schemes share is one flag. Old spellings (``--alpha``, ``--beta``) are flags too and
@@ -162,6 +162,85 @@ def with_case_options(case_options: dict[str, Any], flags: dict[str, Any], cls: 
     out = cls.rename_options(case_options)
     out.update(flags)
     return out
+
+
+def check_restart_scheme_flags(
+    args: argparse.Namespace, scheme_cls: Any, snapshot_options: dict[str, Any]
+) -> None:
+    """Scheme flags given with ``--restart-file`` must equal the snapshot's options (so the
+    command that started the run can be repeated with ``--restart-file`` added); a real change
+    is refused naming the option, the snapshot's value and the given one."""
+    given = scheme_flag_options(args, scheme_cls)
+    recorded = scheme_cls.resolve_options(**snapshot_options)
+    table = scheme_cls.option_table()
+    where = f"scheme {scheme_cls.name!r}"
+    for name, value in given.items():
+        wanted = table[name].check(value, where)
+        if wanted != recorded[name]:
+            raise ValueError(
+                f"{_flag(name)} cannot change on restart: the snapshot's run has "
+                f"{name} = {recorded[name]!r}, the command line gives {wanted!r} "
+                f"(drop {_flag(name)} or give the snapshot's value)"
+            )
+
+
+def check_restart_case_flags(
+    case: Any, given: dict[str, Any], base: dict[str, Any], recorded: dict[str, Any]
+) -> None:
+    """Case flags given with ``--restart-file`` (``given``: make() arguments) must make the
+    snapshot's scene. What a flag fixes is found by building the scene with it and with another
+    value (``base``: the other make() arguments, e.g. the wall layers); each quantity that moves
+    (dx or a scene parameter) must equal the snapshot's (``recorded``: its scene parameters and
+    ``dx``)."""
+    for flag, value in given.items():
+        args = {**base, **given}
+        a = case.make(**args)
+        b = case.make(**{**args, flag: _another(value)})
+        moved = {"dx": a.dx} if a.dx != b.dx else {}
+        moved.update({k: v for k, v in a.params.items() if b.params.get(k) != v})
+        # the parameter named like the flag first (--re: Re), for the message
+        for key, v in sorted(moved.items(), key=lambda kv: kv[0].lower() != flag):
+            if recorded.get(key) != v:
+                raise ValueError(
+                    f"--{flag} {value} cannot change on restart: it gives {key} = {v!r} where "
+                    f"the snapshot has {key} = {recorded.get(key)!r} "
+                    f"(drop --{flag} or give the snapshot's value)"
+                )
+
+
+def _another(v: Any) -> Any:
+    """A different valid value of a case argument, to see what the argument changes."""
+    if isinstance(v, int):
+        return v + 1
+    return 0.5 * v if v else 0.25
+
+
+def check_restart_flags(
+    args: argparse.Namespace, case: Any, snap: dict[str, Any], case_args: dict[str, Any]
+) -> None:
+    """Every flag that a snapshot fixes (scheme options, --dt, the case's --nx, --re, ...) may be
+    given with ``--restart-file`` if it equals the snapshot's value; a change is refused."""
+    from .io.hdf5 import snapshot_params
+    from .simulation import snap_scheme_options
+
+    cls = schemes.scheme_class(str(snap.get("scheme")))
+    options = snap_scheme_options(snap)
+    check_restart_scheme_flags(args, cls, options)
+    recorded = snapshot_params(snap)
+    if not snap.get("numerics") and "nu_scene" in recorded:  # format 2: WCSPH's nu replaced
+        recorded["nu"] = recorded["nu_scene"]
+    if args.dt is not None and args.dt != recorded.get("dt"):
+        raise ValueError(
+            f"--dt cannot change on restart: the snapshot's run has dt = {recorded.get('dt')!r}, "
+            f"the command line gives {args.dt!r} (drop --dt or give the snapshot's value)"
+        )
+    if case_args:
+        import inspect
+
+        base = {}
+        if "layers" in inspect.signature(case.make).parameters:
+            base["layers"] = cls(**options).wall_layers()
+        check_restart_case_flags(case, case_args, base, recorded)
 
 
 def flags_table() -> str:

@@ -15,7 +15,7 @@ from typing import Any
 
 from ._scheme_flags import (
     add_scheme_flags,
-    given_flags,
+    check_restart_flags,
     help_scheme,
     scheme_flag_options,
     with_case_options,
@@ -244,11 +244,7 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         raise ValueError(
             f"{args.restart_file} was written by scheme {snap.get('scheme')!r}, not {args.scheme!r}"
         )
-    fixed = [f for f in ("nx", "re", "dt", "perturb") if getattr(args, f) is not None]
-    fixed += list(given_flags(args))
-    if fixed:
-        flag = fixed[0].replace("_", "-")
-        raise ValueError(f"--{flag} cannot change on restart (the snapshot fixes it)")
+    check_restart_flags(args, case, snap, _case_args(args, case))
     tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
     outdir = args.directory or f"{case.NAME}_output"
     sim = Simulation.restart(
@@ -259,6 +255,8 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         max_steps=args.max_steps,
         threads=args.threads,
         quiet=args.quiet,
+        output_fields=args.fields,
+        output_float32=args.float32,
     )
     info = sim.run()
     if not args.quiet:

@@ -225,3 +225,38 @@ def test_restart_refuses_numerics_that_do_not_follow(tmp_path):
         f.attrs["numerics"] = json.dumps(numerics)
     with pytest.raises(ValueError, match="used c0 = .* cannot be restarted exactly"):
         edacsph.Simulation.restart(snap, tf=1.0)
+
+
+def test_cli_restart_accepts_the_same_command_and_refuses_changes(tmp_path, capsys):
+    d = tmp_path / "run"
+    same = ["run", "couette", "--nx", "8", "--re", "50", "--edac-alpha", "0.4", "--hdx", "1.1"]
+    same += ["--no-wall-pushes-only", "--kernel", "quintic"]
+    tail = ["--max-steps", "30", "--pfreq", "10", "-q", "--no-plots"]
+    assert cli.main([*same, *tail, "-d", str(d)]) == 0
+    snap = str([p for p in list_snapshots(d) if p.name.endswith("000010.h5")][0])
+    # the same command with --restart-file added, old spellings included
+    d2 = tmp_path / "again"
+    assert cli.main([*same, *tail, "-d", str(d2), "--restart-file", snap]) == 0
+    a = read_snapshot(list_snapshots(d)[-1])["arrays"]["fluid"]
+    b = read_snapshot(list_snapshots(d2)[-1])["arrays"]["fluid"]
+    for prop in a:
+        np.testing.assert_array_equal(a[prop], b[prop], err_msg=prop)
+    old = ["run", "couette", "--alpha", "0.4", "--form", "journal", "--kernel", "QuinticSpline"]
+    assert cli.main([*old, *tail, "-d", str(tmp_path / "old"), "--restart-file", snap]) == 0
+    capsys.readouterr()
+    # a real change: one line naming the flag, the snapshot's value and the given one
+    for flags, words in [
+        (["--nx", "9"], ["--nx 9 cannot change on restart", "dx = 0.125", "dx = 0.111"]),
+        (["--re", "60"], ["--re 60.0 cannot change on restart", "Re = 50.0", "Re = 60.0"]),
+        (["--edac-alpha", "0.5"], ["--edac-alpha cannot change", "edac_alpha = 0.4", "0.5"]),
+        (["--alpha", "0.5"], ["--edac-alpha cannot change", "edac_alpha = 0.4", "0.5"]),
+        (["--form", "seed"], ["--form cannot change", "'journal'", "'preprint'"]),
+        (["--wall-pushes-only"], ["--wall-pushes-only cannot change", "False", "True"]),
+        (["--dt", "1e-4"], ["--dt cannot change", "0.0001"]),
+        (["--pb-factor", "1"], ["scheme 'edac' has no option --pb-factor"]),
+    ]:
+        rc = cli.main(["run", "couette", "--restart-file", snap, *flags, "-d", str(tmp_path / "x")])
+        err = capsys.readouterr().err
+        assert rc == cli.EXIT_BAD_INPUT and err.count("\n") == 1, err
+        for w in words:
+            assert w in err, (w, err)
