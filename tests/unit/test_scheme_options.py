@@ -60,7 +60,7 @@ def test_every_option_checked_with_one_clear_message(name, cls):
             cls(**{opt.name: bad})
         msg = str(err.value)
         assert f"scheme {name!r}" in msg and repr(bad) in msg and "\n" not in msg, msg
-        assert opt.name in msg or opt.name in (opt.what or "") or "kernel" in msg, msg
+        assert opt.name in msg, msg
         with pytest.raises(ValueError, match="must be"):
             cls(**{opt.name: [1]}) if opt.type is not str else cls(**{opt.name: 1})
 
