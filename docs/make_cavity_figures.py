@@ -14,7 +14,7 @@ import argparse
 from pathlib import Path
 
 from edacsph.analysis.cavity import average_profiles, ghia_errors, plot_centrelines
-from edacsph.io.hdf5 import list_snapshots, read_snapshot
+from edacsph.io.hdf5 import list_snapshots, read_snapshot, snapshot_params
 
 
 def main() -> None:
@@ -32,7 +32,7 @@ def main() -> None:
         if not files:
             raise SystemExit(f"{run}: no snapshots")
         snap = read_snapshot(files[-1])
-        params = snap["params"]
+        params = snapshot_params(snap)
         re, nx = params["Re"], int(round(params["L"] / params["dx"]))
         prof = average_profiles(run, args.last)
         err = ghia_errors(prof, re)
