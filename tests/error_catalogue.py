@@ -114,6 +114,21 @@ def _old_version(tmp):
     edacsph.Simulation.restart(snap, tf=1.0)
 
 
+def _edited_numerics(tmp):
+    import json
+
+    import h5py
+
+    d = tmp / "run"
+    edacsph.Simulation(_tg(), "edac-tv", tf=1e-3, output_dir=d).run()
+    snap = sorted(d.glob("*.h5"))[-1]
+    with h5py.File(snap, "r+") as f:
+        numerics = json.loads(f.attrs["numerics"])
+        numerics["h"] *= 1.5
+        f.attrs["numerics"] = json.dumps(numerics)
+    edacsph.Simulation.restart(snap, tf=1.0)
+
+
 def _fluid_in_wall():
     s = _channel()
     s.fluid.y[0] = s.wall.y[0] + 0.1 * s.dx
@@ -529,6 +544,46 @@ CATALOGUE: list[Entry] = [
         ValueError,
         "av_alpha must be a non-negative",
     ),
+    E(
+        "run-alias-twice",
+        "Simulation",
+        "an option under its old and its new name",
+        _sim(scheme="edac", alpha=0.3, edac_alpha=0.4),
+        ValueError,
+        "option 'edac_alpha' given twice",
+    ),
+    E(
+        "run-bool-option",
+        "Simulation",
+        "a word for a True/False option",
+        _sim(scheme="wcsph", viscosity="no"),
+        ValueError,
+        "viscosity must be True or False",
+    ),
+    E(
+        "run-gamma",
+        "Simulation",
+        "a Tait exponent below 1",
+        _sim(scheme="wcsph", gamma=0.5),
+        ValueError,
+        r"gamma \(Tait exponent\) must be a finite number >= 1",
+    ),
+    E(
+        "run-other-scheme-option",
+        "Simulation",
+        "an option of another scheme",
+        _sim(scheme="tvf", alpha=0.5),
+        ValueError,
+        "scheme 'tvf': unexpected keyword argument 'alpha'",
+    ),
+    E(
+        "run-scheme-object-options",
+        "Simulation",
+        "options beside a scheme object",
+        lambda t: edacsph.Simulation(_tg(), edacsph.schemes.EDAC(), tf=1.0, alpha=1.0),
+        ValueError,
+        "given with a 'edac' scheme object",
+    ),
     E("run-hdx", "Simulation", "h/dx = 0", _sim(hdx=0.0), ValueError, "hdx"),
     E(
         "run-c0",
@@ -642,6 +697,14 @@ CATALOGUE: list[Entry] = [
         _old_version,
         ValueError,
         "format version 99",
+    ),
+    E(
+        "restart-numerics",
+        "Simulation.restart",
+        "derived parameters that its scene and options do not give",
+        _edited_numerics,
+        ValueError,
+        "cannot be restarted exactly",
     ),
     # --- cases ---------------------------------------------------------------------------------
     E(
@@ -757,6 +820,31 @@ CLI_CATALOGUE = [
         "has no option --av-alpha",
     ),
     ("cli-kernel", ["run", "taylor_green", "--kernel", "gauss"], 2, "unknown kernel 'gauss'"),
+    (
+        "cli-option-scheme",
+        ["run", "taylor_green", "--scheme", "tvf", "--alpha", "0.1"],
+        2,
+        "scheme 'tvf' has no option --alpha",
+    ),
+    (
+        "cli-alias-twice",
+        ["run", "couette", "--alpha", "0.1", "--edac-alpha", "0.2"],
+        2,
+        "both set option edac_alpha",
+    ),
+    (
+        "cli-gamma",
+        ["run", "taylor_green", "--scheme", "wcsph", "--gamma", "0.5"],
+        2,
+        "expected a finite number >= 1",
+    ),
+    ("cli-form", ["run", "couette", "--form", "paper"], 2, "invalid choice: 'paper'"),
+    (
+        "cli-bool-value",
+        ["run", "taylor_green", "--scheme", "wcsph", "--viscosity=no"],
+        2,
+        "ignored explicit argument 'no'",
+    ),
     ("cli-nocommand", [], 2, "argument command"),
     ("cli-unknownflag", ["run", "taylor_green", "--colour", "red"], 2, "unrecognized arguments"),
     (

@@ -7,10 +7,17 @@ A failed run exits non-zero with a one-line message on stderr.
 from __future__ import annotations
 
 import argparse
-import inspect
 import sys
 import time
 from typing import Any
+
+from ._scheme_flags import (
+    add_scheme_flags,
+    check_restart_flags,
+    help_scheme,
+    scheme_flag_options,
+    with_case_options,
+)
 
 EXIT_BAD_INPUT = 2
 EXIT_BLOWUP = 3
@@ -49,11 +56,18 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} -h)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
+    """The parser; ``help_scheme``: list only this scheme's options in ``run --help``."""
     ap = _Parser(prog="edacsph", description="EDAC-SPH solver with a C++ core.")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    run = sub.add_parser("run", help="run a built-in case", description="Run a built-in case.")
+    run = sub.add_parser(
+        "run",
+        help="run a built-in case",
+        description="Run a built-in case. Each scheme option is a flag; "
+        "'edacsph run CASE --scheme S --help' lists the options of scheme S alone. "
+        "A case may set its own defaults for a scheme (see 'edacsph cases').",
+    )
     run.add_argument("case", help="case name (see 'edacsph cases')")
     run.add_argument("--scheme", help="scheme name (default: the case's own)")
     run.add_argument("--tf", type=_nonneg_float, help="final time")
@@ -64,16 +78,6 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--pfreq", type=_positive_int, default=100, help="snapshot every N steps")
     run.add_argument("--max-steps", dest="max_steps", type=_nonneg_int, help="stop after N steps")
     run.add_argument("--threads", type=_positive_int, help="OpenMP threads")
-    run.add_argument("--kernel", help="kernel: cubic, quintic, wendland2, wendland4")
-    run.add_argument("--hdx", type=_positive_float, help="h/dx")
-    run.add_argument("--c0", type=_positive_float, help="artificial sound speed (default 10 U)")
-    run.add_argument("--alpha", type=_nonneg_float, help="EDAC alpha (nu_edac = alpha h c0/8)")
-    run.add_argument(
-        "--av-alpha",
-        type=_nonneg_float,
-        help="EDAC: Monaghan artificial viscosity in the momentum equation (0 = off)",
-    )
-    run.add_argument("--form", choices=["journal", "seed"], help="EDAC form")
     run.add_argument(
         "--fields",
         help="comma-separated properties to write (positions always); "
@@ -97,6 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_false",
         help="do not write the figures at the end of the run",
     )
+    add_scheme_flags(run, help_scheme)
 
     plot = sub.add_parser("plot", help="write the figures of a run directory")
     plot.add_argument("directory")
@@ -128,27 +133,6 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def _scheme_options(args: argparse.Namespace, scheme_cls: Any) -> dict[str, Any]:
-    wanted = dict(
-        kernel=args.kernel,
-        hdx=args.hdx,
-        c0=args.c0,
-        alpha=args.alpha,
-        form=args.form,
-        av_alpha=args.av_alpha,
-    )
-    accepted = inspect.signature(scheme_cls.__init__).parameters
-    out = {}
-    for k, v in wanted.items():
-        if v is None:
-            continue
-        if k not in accepted:
-            flag = k.replace("_", "-")
-            raise ValueError(f"scheme {scheme_cls.name!r} has no option --{flag}")
-        out[k] = v
-    return out
-
-
 def _run(args: argparse.Namespace) -> int:
     from . import cases, schemes
     from .simulation import Simulation
@@ -161,10 +145,10 @@ def _run(args: argparse.Namespace) -> int:
         raise ValueError(
             f"unknown scheme {scheme_name!r}; choose one of {', '.join(schemes.SCHEMES)}"
         )
-    options = cases.scheme_options(case, scheme_name)
-    options.update(_scheme_options(args, schemes.SCHEMES[scheme_name]))
-    scheme = schemes.get(scheme_name, **options)
-    scene = _make_scene(args, case, scheme)
+    cls = schemes.SCHEMES[scheme_name]
+    flags = scheme_flag_options(args, cls)
+    scheme = cls(**with_case_options(cases.scheme_options(case, scheme_name), flags, cls))
+    scene = case.make(scheme=scheme, **_case_values(args, case))
     tf = args.tf if args.tf is not None else case.tf
     outdir = args.directory or f"{case.name}_output"
     sim = Simulation(
@@ -239,13 +223,7 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         raise ValueError(
             f"{args.restart_file} was written by scheme {snap.get('scheme')!r}, not {args.scheme!r}"
         )
-    fixed = [
-        "--" + f.replace("_", "-")
-        for f in ("dt", "kernel", "hdx", "c0", "alpha", "av_alpha", "form")
-        if getattr(args, f) is not None
-    ] + list(_case_flags_given(args))
-    if fixed:
-        raise ValueError(f"{fixed[0]} cannot change on restart (the snapshot fixes it)")
+    check_restart_flags(args, case, snap, _case_values(args, case))
     tf = args.tf if args.tf is not None else case.tf
     outdir = args.directory or f"{case.name}_output"
     sim = Simulation.restart(
@@ -256,6 +234,8 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         max_steps=args.max_steps,
         threads=args.threads,
         quiet=args.quiet,
+        output_fields=args.fields,
+        output_float32=args.float32,
     )
     info = sim.run()
     if not args.quiet:
@@ -333,18 +313,9 @@ def _case_arguments(run: argparse.ArgumentParser) -> None:
 _TYPE_WORDS = {int: "an integer", float: "a number", str: "a string", bool: "a bool"}
 
 
-def _case_flags_given(args: argparse.Namespace) -> dict[str, Any]:
-    """The case flags on the command line: flag -> value."""
-    return {
-        "--" + k[len(_CASE_DEST) :].replace("_", "-"): v
-        for k, v in vars(args).items()
-        if k.startswith(_CASE_DEST) and v is not None
-    }
-
-
-def _make_scene(args: argparse.Namespace, case: Any, scheme: Any) -> Any:
-    """The case's scene from its flags (a flag the case does not declare is refused) for
-    ``scheme``, which the case asks for its wall layer count."""
+def _case_values(args: argparse.Namespace, case: Any) -> dict[str, Any]:
+    """The case parameters given as flags, by name; a flag the case does not declare is
+    refused."""
     declared = case.parameters()
     values = {}
     for k, v in vars(args).items():
@@ -354,7 +325,7 @@ def _make_scene(args: argparse.Namespace, case: Any, scheme: Any) -> Any:
         if name not in declared:
             raise ValueError(f"case {case.name!r} has no option --{name.replace('_', '-')}")
         values[name] = v
-    return case.make(scheme=scheme, **values)
+    return values
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -379,7 +350,7 @@ def _demo(args: argparse.Namespace) -> int:
 def main(argv: list[str] | None = None) -> int:
     from .simulation import BlowUpError, Interrupted, OutputError
 
-    args = build_parser().parse_args(argv)
+    args = build_parser(help_scheme(sys.argv[1:] if argv is None else argv)).parse_args(argv)
     try:
         return args.func(args)
     except BlowUpError as exc:
