@@ -127,6 +127,107 @@ def _unwritable(tmp):
     edacsph.Simulation(_tg(), "edac-tv", tf=1.0, output_dir=blocker / "sub")
 
 
+def _snapshot(tmp):
+    """A real restartable snapshot (Taylor-Green, nx = 10, step 2) in tmp/run."""
+    d = tmp / "run"
+    edacsph.Simulation(_tg(), "edac-tv", tf=1e3, max_steps=2, pfreq=2, output_dir=d).run()
+    return sorted(d.glob("*_000002.h5"))[-1]
+
+
+def _params_edit(**change):
+    def edit(f):
+        import json
+
+        params = json.loads(f.attrs["params"])
+        for k, v in change.items():
+            if v is None:
+                params.pop(k, None)
+            else:
+                params[k] = v
+        f.attrs["params"] = json.dumps(params)
+
+    return edit
+
+
+def _attr_edit(**change):
+    def edit(f):
+        for k, v in change.items():
+            f.attrs[k] = v
+
+    return edit
+
+
+def _replace(path, make):
+    """Replace dataset ``path`` by make(group, name)."""
+
+    def edit(f):
+        group, name = path.rsplit("/", 1)
+        del f[path]
+        make(f[group], name)
+
+    return edit
+
+
+def _huge(f):
+    """Every fluid dataset declares 10^9 values and stores none (a file of a few kB)."""
+    g = f["fluid"]
+    for name in list(g):
+        del g[name]
+        g.create_dataset(name, shape=(10**9,), dtype="f8", chunks=(1 << 16,), compression="gzip")
+
+
+def _flip_chunk(f):
+    """Flip one bit in the middle of the compressed data of fluid/u."""
+    info = f["fluid/u"].id.get_chunk_info(0)
+    offset = info.byte_offset + info.size // 2
+    name = f.filename
+    f.flush()
+    with open(name, "r+b") as raw:
+        raw.seek(offset)
+        b = raw.read(1)[0]
+        raw.seek(offset)
+        raw.write(bytes([b ^ 0x10]))
+
+
+def _bad_file(edit, then="restart"):
+    """A real snapshot edited by ``edit(h5py.File)``, then restarted from or plotted."""
+
+    def call(tmp):
+        import h5py
+
+        snap = _snapshot(tmp)
+        with h5py.File(snap, "r+") as f:
+            edit(f)
+        if then == "restart":
+            edacsph.Simulation.restart(snap, tf=1.0, output_dir=tmp / "out")
+        else:
+            from edacsph.analysis.plots import plot_run
+
+            plot_run(snap.parent)
+
+    return call
+
+
+def _other_run(tmp):
+    """A second run into a directory holding another run's snapshots."""
+    d = tmp / "run"
+    edacsph.Simulation(_tg(), "edac-tv", tf=1e3, max_steps=1, output_dir=d).run()
+    edacsph.Simulation(_tg(), "edac-tv", tf=1e3, max_steps=1, output_dir=d)
+
+
+def _locked(tmp):
+    """A directory another process has locked (a lock held through a separate descriptor)."""
+    import fcntl
+
+    d = tmp / "run"
+    d.mkdir()
+    with open(d / ".edacsph.lock", "w") as fh:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
+        fh.write("4242\n")
+        fh.flush()
+        edacsph.Simulation(_tg(), "edac-tv", tf=1e3, output_dir=d)
+
+
 E = Entry
 CATALOGUE: list[Entry] = [
     # --- neighbour search ---------------------------------------------------------------
@@ -642,6 +743,233 @@ CATALOGUE: list[Entry] = [
         _old_version,
         ValueError,
         "format version 99",
+    ),
+    # --- snapshot files (restart, plot) -------------------------------------------------------
+    E(
+        "file-case-path",
+        "Simulation.restart",
+        "a snapshot whose case is a path (../../escaped)",
+        _bad_file(_attr_edit(case="../../escaped")),
+        ValueError,
+        "case '../../escaped' cannot name a file",
+    ),
+    E(
+        "file-case-abs",
+        "plot_run",
+        "a snapshot whose case is an absolute path",
+        _bad_file(_attr_edit(case="/tmp/escaped"), then="plot"),
+        ValueError,
+        "case '/tmp/escaped' cannot name a file",
+    ),
+    E(
+        "file-huge",
+        "Simulation.restart",
+        "datasets declaring 10^9 values in a file of a few kB",
+        _bad_file(_huge),
+        ValueError,
+        "declares 8000000000 bytes but stores 0",
+    ),
+    E(
+        "file-shape",
+        "Simulation.restart",
+        "a property longer than the particle count",
+        _bad_file(_replace("fluid/u", lambda g, k: g.create_dataset(k, data=np.zeros(7)))),
+        ValueError,
+        r"/fluid/u has shape \(7,\), expected \(100,\)",
+    ),
+    E(
+        "file-2d",
+        "Simulation.restart",
+        "a property stored as a 2-D dataset",
+        _bad_file(_replace("fluid/u", lambda g, k: g.create_dataset(k, data=np.zeros((100, 2))))),
+        ValueError,
+        r"/fluid/u has shape \(100, 2\)",
+    ),
+    E(
+        "file-dtype",
+        "Simulation.restart",
+        "a property of strings",
+        _bad_file(_replace("fluid/u", lambda g, k: g.create_dataset(k, data=np.full(100, b"x")))),
+        ValueError,
+        "/fluid/u has dtype",
+    ),
+    E(
+        "file-nofluid",
+        "Simulation.restart",
+        "a snapshot without its fluid group",
+        _bad_file(lambda f: f.__delitem__("fluid")),
+        ValueError,
+        "has no fluid group",
+    ),
+    E(
+        "file-nopos",
+        "plot_run",
+        "a fluid group without y",
+        _bad_file(lambda f: f.__delitem__("fluid/y"), then="plot"),
+        ValueError,
+        "/fluid lacks the positions 'y'",
+    ),
+    E(
+        "file-group",
+        "Simulation.restart",
+        "an unexpected group",
+        _bad_file(lambda f: f.create_group("notes")),
+        ValueError,
+        "unexpected object /notes",
+    ),
+    E(
+        "file-softloop",
+        "Simulation.restart",
+        "a soft link that points to itself",
+        _bad_file(
+            lambda f: f["fluid"].__setitem__("loop", __import__("h5py").SoftLink("/fluid/loop"))
+        ),
+        ValueError,
+        r"/fluid/loop is a link \(SoftLink\)",
+    ),
+    E(
+        "file-external",
+        "plot_run",
+        "an external link into another file",
+        _bad_file(
+            lambda f: f["fluid"].__setitem__(
+                "q", __import__("h5py").ExternalLink("/etc/x.h5", "/q")
+            ),
+            then="plot",
+        ),
+        ValueError,
+        r"/fluid/q is a link \(ExternalLink\)",
+    ),
+    E(
+        "file-params-list",
+        "Simulation.restart",
+        "params a JSON list",
+        _bad_file(_attr_edit(params="[1, 2]")),
+        ValueError,
+        "params' is a JSON list, not an object",
+    ),
+    E(
+        "file-params-json",
+        "plot_run",
+        "params not JSON",
+        _bad_file(_attr_edit(params="{'dt': 1"), then="plot"),
+        ValueError,
+        "params' is not valid JSON",
+    ),
+    E(
+        "file-nodt",
+        "Simulation.restart",
+        "params without dt",
+        _bad_file(_params_edit(dt=None)),
+        ValueError,
+        "params dt = None is not a positive finite number",
+    ),
+    E(
+        "file-nodx",
+        "Simulation.restart",
+        "params with dx a string",
+        _bad_file(_params_edit(dx="0.1")),
+        ValueError,
+        "params dx = '0.1' is not a positive finite number",
+    ),
+    E(
+        "file-options",
+        "Simulation.restart",
+        "params with scheme_options a list",
+        _bad_file(_params_edit(scheme_options=[1])),
+        ValueError,
+        "scheme_options is not an object",
+    ),
+    E(
+        "file-t-nan",
+        "Simulation.restart",
+        "time NaN",
+        _bad_file(_attr_edit(t=float("nan"))),
+        ValueError,
+        "time t = nan is not a finite number >= 0",
+    ),
+    E(
+        "file-step-neg",
+        "Simulation.restart",
+        "a negative step number",
+        _bad_file(_attr_edit(step=-5)),
+        ValueError,
+        "step = -5 is not an integer >= 0",
+    ),
+    E(
+        "file-step-float",
+        "plot_run",
+        "a fractional step number",
+        _bad_file(_attr_edit(step=2.5), then="plot"),
+        ValueError,
+        "step = 2.5 is not an integer",
+    ),
+    E(
+        "file-dim",
+        "Simulation.restart",
+        "dim = 7",
+        _bad_file(_attr_edit(dim=7)),
+        ValueError,
+        "dim = 7 is not 2 or 3",
+    ),
+    E(
+        "file-box",
+        "Simulation.restart",
+        "a box with lo above hi",
+        _bad_file(_attr_edit(lo=np.array([2.0, 0.0]))),
+        ValueError,
+        "the box lo = .* is not below hi",
+    ),
+    E(
+        "file-value-nan",
+        "Simulation.restart",
+        "a NaN velocity in the file",
+        _bad_file(lambda f: f["fluid/u"].__setitem__(3, np.nan)),
+        ValueError,
+        r"/fluid/u\[3\] = nan is not finite",
+    ),
+    E(
+        "file-bitflip",
+        "Simulation.restart",
+        "a flipped bit in compressed data",
+        _bad_file(_flip_chunk),
+        ValueError,
+        "damaged snapshot",
+    ),
+    E(
+        "file-noattr",
+        "Simulation.restart",
+        "a snapshot without its step attribute",
+        _bad_file(lambda f: f.attrs.__delitem__("step")),
+        ValueError,
+        "missing attribute 'step'",
+    ),
+    # --- output directories ------------------------------------------------------------------
+    E(
+        "run-other-run",
+        "Simulation",
+        "an output directory holding another run's snapshots",
+        _other_run,
+        ValueError,
+        "holds 2 snapshots of another run .*--overwrite",
+    ),
+    E(
+        "run-locked",
+        "Simulation",
+        "an output directory another process is writing to",
+        _locked,
+        ValueError,
+        r"is in use by another run \(process 4242\)",
+    ),
+    E(
+        "run-case-name",
+        "Simulation",
+        "a scene whose case name is a path, with an output directory",
+        lambda t: edacsph.Simulation(
+            _scene(case="../up"), "edac", tf=1.0, output_dir=t / "o", eta=0.01
+        ),
+        ValueError,
+        "case name '../up' cannot name a file",
     ),
     # --- cases ---------------------------------------------------------------------------------
     E(

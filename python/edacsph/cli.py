@@ -91,6 +91,11 @@ def build_parser() -> argparse.ArgumentParser:
         dest="restart_file",
         help="continue from this snapshot (same case; scheme and settings from it)",
     )
+    run.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace another run's snapshots in the output directory (else it is refused)",
+    )
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     run.set_defaults(func=_run)
 
@@ -193,6 +198,7 @@ def _run(args: argparse.Namespace) -> int:
         quiet=args.quiet,
         output_fields=args.fields,
         output_float32=args.float32,
+        overwrite=args.overwrite,
     )
     if not args.quiet:
         print(
@@ -271,6 +277,7 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         max_steps=args.max_steps,
         threads=args.threads,
         quiet=args.quiet,
+        overwrite=args.overwrite,
     )
     info = sim.run()
     if not args.quiet:

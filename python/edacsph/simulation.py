@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import operator
 import time
+import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -13,8 +14,10 @@ import numpy as np
 
 from . import _core
 from . import schemes as _schemes
+from .io import validate as _validate
 from .io.hdf5 import FORMAT_VERSION, snapshot_name, write_snapshot
-from .io.xdmf import write_xdmf
+from .io.rundir import RunDir
+from .io.xdmf import XdmfIndex, snapshot_entry
 from .progress import Progress
 from .scene import Scene
 
@@ -84,6 +87,8 @@ class Simulation:
     max_steps : stop after this many steps even before ``tf``
     reorder_every : sort the fluid by cell every this many steps (memory locality)
     output_fields, output_float32, xdmf : what a snapshot holds (``docs/output.md``)
+    overwrite : replace another run's snapshots in ``output_dir`` (otherwise such a directory is
+        refused; a restart continuing its own run there is always allowed)
     single_precision_rates, rate_bits : the rates carried between steps are float32 values of
         ``rate_bits`` significant bits (default 16; 24 is plain float32); False keeps float64
     """
@@ -106,6 +111,7 @@ class Simulation:
         xdmf: bool = True,
         single_precision_rates: bool = True,
         rate_bits: int = 16,
+        overwrite: bool = False,
         _restart: dict | None = None,
         **scheme_options: Any,
     ) -> None:
@@ -172,8 +178,11 @@ class Simulation:
         self.system = self._build_system()
         self._rounded_rates = self.scheme.rounded_rates(scene.dim)
         self.info = RunInfo(dt=self.dt)
-        if self.output_dir is not None:
-            self._prepare_output()
+        # snapshots of one run carry its id; a restart continues the run it reads
+        self.run_id = str((_restart or {}).get("run_id") or uuid.uuid4().hex)
+        self.overwrite = bool(overwrite)
+        self._rundir: RunDir | None = None
+        self._index: XdmfIndex | None = None
         if _restart is None:
             self.scheme.init_state(scene)
             self.system.update_neighbors(True)
@@ -184,8 +193,11 @@ class Simulation:
             # so that the run reaches the same bits as one never interrupted.
             self.t = float(_restart["t"])
             self.step_count = int(_restart["step"])
+        if self.output_dir is not None:
+            self._prepare_output(resuming=_restart is not None)
 
     @classmethod
+    @_validate.restart_errors
     def restart(
         cls, path: str | Path, *, tf: float, output_dir: str | Path | None = None, **kwargs: Any
     ) -> Simulation:
@@ -197,10 +209,8 @@ class Simulation:
         from .io.hdf5 import read_snapshot
         from .particles import ParticleArray
 
-        snap = read_snapshot(path)
-        for key in ("dim", "scheme", "case", "step", "lo", "hi", "periodic"):
-            if key not in snap:
-                raise ValueError(f"{path}: snapshot lacks {key!r}; it cannot be restarted")
+        snap = read_snapshot(path)  # checked: structure, sizes, names, finite values
+        _validate.check_restart(path, snap)
         if not snap.get("restartable", 1):
             raise ValueError(
                 f"{path}: written with selected fields or float32, so it lacks the "
@@ -323,8 +333,12 @@ class Simulation:
             self.params["h"],
         )
 
-    def _prepare_output(self) -> None:
+    def _prepare_output(self, resuming: bool = False) -> None:
+        """Create and claim the output directory (``io/rundir.py``): locked against a second
+        run, refused if it holds another run's snapshots (unless ``overwrite``); a restart
+        continuing its run there takes up its index up to the restart step."""
         d = self.output_dir
+        _validate.check_name(self.scene.case, "case name")  # it names the snapshot files
         try:
             d.mkdir(parents=True, exist_ok=True)
             probe = d / ".edacsph-write-test"
@@ -332,6 +346,17 @@ class Simulation:
             probe.unlink()
         except OSError as exc:
             raise ValueError(f"output directory {d} is not writable: {exc}") from None
+        self._rundir = RunDir(d, self.run_id)
+        own = self._rundir.claim(overwrite=self.overwrite, upto=self.step_count if resuming else -1)
+        self._index = XdmfIndex(d, self.scene.case)
+        for step, entry in own.items():
+            self._index.add(step, entry)
+
+    def close(self) -> None:
+        """Release the output directory (also done when a run ends and when the process
+        exits); a later :meth:`write` claims it again."""
+        if self._rundir is not None:
+            self._rundir.release()
 
     # -- output --------------------------------------------------------------------------------
     def all_params(self) -> dict[str, Any]:
@@ -344,6 +369,9 @@ class Simulation:
             return None
         path = self.output_dir / snapshot_name(self.scene.case, self.step_count)
         sc = self.scene
+        if not self._rundir.locked:  # released when an earlier run() ended: claim it again
+            self._rundir.claim(overwrite=self.overwrite, upto=-1)
+        layout: dict[str, dict[str, int]] = {}
         try:
             write_snapshot(
                 path,
@@ -359,6 +387,7 @@ class Simulation:
                     lo=np.asarray(sc.lo),
                     hi=np.asarray(sc.hi),
                     periodic=np.asarray(sc.periodic, dtype=np.int8),
+                    run_id=self.run_id,
                 ),
                 fields=(
                     self.scheme.snapshot_layout(sc.dim)
@@ -367,9 +396,19 @@ class Simulation:
                 ),
                 float32=self.output_float32,
                 restartable=self.output_fields is None,
+                layout=layout,
             )
+            counts = {name: len(pa) for name, pa in sc.arrays().items()}
+            entry = snapshot_entry(
+                path.name,
+                self.t,
+                self.step_count,
+                sc.dim,
+                {name: (counts[name], layout[name]) for name in layout},
+            )
+            self._index.add(self.step_count, entry)
             if self.xdmf:
-                write_xdmf(self.output_dir, sc.case)
+                self._index.write()
         except OSError as exc:
             raise OutputError(
                 f"could not write snapshot {path} at step {self.step_count}, t = {self.t:.6g}: "
@@ -456,6 +495,7 @@ class Simulation:
             self.info.particle_steps += steps_done * n
         if self.step_count % self.pfreq != 0:
             self.write()
+        self.close()
         if stop:
             where = f"; final snapshot {self.info.snapshots[-1]}" if self.info.snapshots else ""
             raise Interrupted(

@@ -86,3 +86,41 @@ def test_sigint_sigterm_write_final_snapshot(tmp_path, sig, name):
     assert f"stopped by {name}" in err and "final snapshot" in err and "Traceback" not in err
     last = read_snapshot(list_snapshots(tmp_path)[-1])
     assert last["step"] > 0
+
+
+def test_second_process_locked_out_until_the_first_dies(tmp_path):
+    """Two processes, one folder: while the first runs, a second run (even with --overwrite) is
+    refused naming the first's process id; after the first is killed (SIGKILL, no clean-up) the
+    lock is gone: a restart continuing the killed run in its folder goes on, and a new run
+    without --overwrite is refused because the folder holds another run."""
+    proc = start(tmp_path)
+    try:
+        wait_for_snapshots(tmp_path, 2)
+        second = subprocess.run(
+            RUN + ["-d", str(tmp_path), "--overwrite", "--max-steps", "4"],
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+        assert second.returncode == 2, second.stderr
+        assert f"is in use by another run (process {proc.pid})" in second.stderr
+        assert second.stderr.count("\n") == 1
+    finally:
+        proc.kill()
+        proc.communicate(timeout=30)
+    snaps = list_snapshots(tmp_path)
+    last = snaps[-1]
+    step = read_snapshot(last)["step"]
+    cont = subprocess.run(
+        [*RUN[:5], "--restart-file", str(last), "--tf", "1000", "--max-steps", str(step + 2)]
+        + ["-d", str(tmp_path), "--threads", "1", "-q", "--no-plots"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert cont.returncode == 0, cont.stderr
+    assert read_snapshot(list_snapshots(tmp_path)[-1])["step"] == step + 2
+    new = subprocess.run(
+        RUN + ["-d", str(tmp_path), "--max-steps", "2"], capture_output=True, text=True, timeout=120
+    )
+    assert new.returncode == 2 and "snapshots of another run" in new.stderr, new.stderr

@@ -48,8 +48,8 @@ def test_snapshot_layout_contract(tmp_path):
         assert f["wall"]["p"].dtype == np.float32  # the Adami pressure, recomputed
         assert np.all(f["fluid"]["h"][:] == params["h"])
         np.testing.assert_array_equal(f["fluid"]["u"][:], scene.fluid.u)
-    # No temporary files left behind.
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+    # No temporary files left behind (the directory's lock file stays, unlocked).
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == [".edacsph.lock"]
     snap = read_snapshot(snaps[-1])
     assert snap["params"]["U"] == scene.params["U"]
     assert set(snap["arrays"]["fluid"]) >= {"x", "y", "u", "v", "p", "rho", "m"}
@@ -140,3 +140,206 @@ def test_cli_flag_values_out_of_range(flag, value):
     )
     assert proc.returncode == 2
     assert "expected" in proc.stderr and "Traceback" not in proc.stderr
+
+
+# -- files that must not steer the program ---------------------------------------------------
+def _real_snapshot(tmp_path, nx=10):
+    d = tmp_path / "run"
+    edacsph.Simulation(
+        cases.get("taylor_green").make(nx=nx), "edac-tv", tf=1e3, max_steps=2, pfreq=2, output_dir=d
+    ).run()
+    return list_snapshots(d)[-1]
+
+
+def _files_outside(root, inside):
+    return sorted(
+        str(p) for p in root.rglob("*") if p.is_file() and inside not in p.parents and p != inside
+    )
+
+
+def test_case_attribute_never_becomes_a_path(tmp_path, capsys):
+    """A snapshot whose case is '../../escaped': restart into D and plot/animate of its folder
+    refuse it with one line; nothing is written outside the folders the user named."""
+    snap = _real_snapshot(tmp_path)
+    with h5py.File(snap, "r+") as f:
+        f.attrs["case"] = "../../escaped"
+    out = tmp_path / "a" / "b" / "out"
+    before = set(tmp_path.rglob("*"))
+    with pytest.raises(ValueError, match="cannot name a file"):
+        edacsph.Simulation.restart(snap, tf=1.0, output_dir=out)
+    for argv in (["plot", str(snap.parent)], ["animate", str(snap.parent)]):
+        assert cli.main(argv) == cli.EXIT_BAD_INPUT
+        err = capsys.readouterr().err
+        assert "cannot name a file" in err and err.count("\n") == 1
+    rc = cli.main(["run", "taylor_green", "--restart-file", str(snap), "-d", str(out), "-q"])
+    assert rc == cli.EXIT_BAD_INPUT
+    assert "cannot name a file" in capsys.readouterr().err
+    new = set(tmp_path.rglob("*")) - before
+    assert not [p for p in new if p.is_file() and out not in p.parents], new
+    assert not list(tmp_path.parent.glob("escaped*")) and not list(tmp_path.glob("escaped*"))
+
+
+def test_declared_sizes_checked_before_reading(tmp_path):
+    """Datasets declaring 10^9 values in a file of a few kB are refused before any read, in
+    well under the time (and memory) reading them would take."""
+    snap = _real_snapshot(tmp_path)
+    with h5py.File(snap, "r+") as f:
+        g = f["fluid"]
+        for name in list(g):
+            del g[name]
+            g.create_dataset(
+                name, shape=(10**9,), dtype="f8", chunks=(1 << 16,), compression="gzip"
+            )
+    assert snap.stat().st_size < 100_000
+    import resource
+
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    for call in (read_snapshot, lambda p: edacsph.Simulation.restart(p, tf=1.0)):
+        with pytest.raises(ValueError, match="declares 8000000000 bytes but stores 0"):
+            call(snap)
+    # kB: reading one of them would have needed 8 GB
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - peak < 200_000
+
+
+def test_malformed_files_one_line_exit_2(tmp_path):
+    """Every malformed snapshot of the catalogue, through the command line (restart and plot): exit
+    2, one line naming the file, no traceback, no HDF5 diagnostics."""
+    from error_catalogue import CATALOGUE
+
+    entries = [e for e in CATALOGUE if e.id.startswith("file-")]
+    assert len(entries) >= 20
+    for k, e in enumerate(entries[:6]):  # subprocesses: the stderr a user sees
+        tmp = tmp_path / f"e{k}"
+        tmp.mkdir()
+        # make the file with the catalogue's edit, then hand it to the CLI
+        with pytest.raises(ValueError):
+            e.call(tmp)
+        snap = sorted((tmp / "run").glob("*_000002.h5"))[0]
+        for argv in (
+            ["run", "taylor_green", "--restart-file", str(snap), "-d", str(tmp / "o")],
+            ["plot", str(snap.parent)],
+        ):
+            proc = subprocess.run(
+                [sys.executable, "-m", "edacsph.cli", *argv], capture_output=True, text=True
+            )
+            assert proc.returncode == 2, (e.id, argv, proc.stderr)
+            assert proc.stderr.count("\n") == 1, (e.id, proc.stderr)
+            assert str(snap) in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+
+
+def test_bit_flips_never_give_a_traceback(tmp_path):
+    """One flipped bit anywhere in a snapshot (150 seeded positions over the whole file): reading
+    and restarting either succeed or raise ValueError naming the file."""
+    snap = _real_snapshot(tmp_path)
+    raw = snap.read_bytes()
+    rng = np.random.default_rng(7)
+    bad = tmp_path / "flipped.h5"
+    refused = 0
+    for _ in range(150):
+        b = bytearray(raw)
+        b[int(rng.integers(len(raw)))] ^= 1 << int(rng.integers(8))
+        bad.write_bytes(bytes(b))
+        try:
+            read_snapshot(bad)
+            edacsph.Simulation.restart(bad, tf=1.0)
+        except ValueError as exc:
+            assert str(bad) in str(exc)
+            refused += 1
+    assert refused > 50  # most flips land in structure or compressed data
+
+
+# -- output directories -------------------------------------------------------------------------
+def _tg_run(d, steps=2, **kw):
+    sim = edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10),
+        "edac-tv",
+        tf=1e3,
+        max_steps=steps,
+        pfreq=1,
+        output_dir=d,
+        **kw,
+    )
+    sim.run()
+    return sim
+
+
+def _indexed(xmf):
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(xmf).getroot()
+    return sorted(
+        {item.text.split(":")[0] for item in root.iter("DataItem") if item.get("Format") == "HDF"}
+    )
+
+
+def test_folder_of_another_run_refused_unless_overwrite(tmp_path):
+    d = tmp_path / "out"
+    first = _tg_run(d, steps=3)
+    old = {p: p.read_bytes() for p in list_snapshots(d)}
+    assert len(old) == 4
+    with pytest.raises(ValueError, match="holds 4 snapshots of another run"):
+        _tg_run(d)
+    assert {p: p.read_bytes() for p in list_snapshots(d)} == old  # untouched
+    # a couette run (another case) asked to overwrite: the old run's files and index go
+    sim = edacsph.Simulation(
+        cases.get("couette").make(nx=8, layers=3),
+        "edac",
+        tf=1e3,
+        max_steps=2,
+        pfreq=1,
+        output_dir=d,
+        overwrite=True,
+    )
+    sim.run()
+    snaps = list_snapshots(d)
+    assert [p.name for p in snaps] == [f"couette_00000{k}.h5" for k in range(3)]
+    assert not (d / "taylor_green.xmf").exists()
+    assert _indexed(d / "couette.xmf") == [p.name for p in snaps]
+    for p in snaps:
+        with h5py.File(p) as f:
+            assert f.attrs["run_id"] == sim.run_id != first.run_id
+
+
+def test_cli_overwrite_flag(tmp_path, capsys):
+    d = tmp_path / "out"
+    argv = ["run", "taylor_green", "--nx", "10", "--max-steps", "2", "-d", str(d), "-q"]
+    assert cli.main(argv + ["--no-plots"]) == 0
+    assert cli.main(argv + ["--no-plots"]) == cli.EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "holds 2 snapshots of another run" in err and "--overwrite" in err
+    assert err.count("\n") == 1
+    assert cli.main(argv + ["--no-plots", "--overwrite"]) == 0
+
+
+def test_restart_continues_its_own_run_in_its_folder(tmp_path):
+    """A restart from step 2 into the run's own folder is allowed: it rewrites steps 3 and 4
+    with the same bits, and the index lists every step once, in order."""
+    d = tmp_path / "out"
+    _tg_run(d, steps=4)
+    before = {p.name: read_snapshot(p)["arrays"]["fluid"]["u"] for p in list_snapshots(d)}
+    start = [p for p in list_snapshots(d) if p.name.endswith("_000002.h5")][0]
+    sim = edacsph.Simulation.restart(start, tf=1e3, max_steps=4, pfreq=1, output_dir=d)
+    sim.run()
+    names = [p.name for p in list_snapshots(d)]
+    assert names == sorted(before)
+    for p in list_snapshots(d):
+        np.testing.assert_array_equal(read_snapshot(p)["arrays"]["fluid"]["u"], before[p.name])
+    import xml.etree.ElementTree as ET
+
+    steps = [g.get("Name") for g in ET.parse(d / "taylor_green.xmf").getroot().find("Domain/Grid")]
+    assert steps == [f"step_00000{k}" for k in range(5)]
+
+
+def test_stray_files_neither_break_nor_join_the_run(tmp_path):
+    """A file named like a snapshot that is not one (notes_000001.h5, garbage) or an HDF5 file of
+    another program: the run writes every snapshot, indexes only its own, leaves them alone."""
+    d = tmp_path / "out"
+    d.mkdir()
+    (d / "notes_000001.h5").write_bytes(b"my notes")
+    with h5py.File(d / "other_000003.h5", "w") as f:
+        f["data"] = [1.0, 2.0]
+    sim = _tg_run(d, steps=3)
+    assert len(sim.info.snapshots) == 4
+    assert _indexed(d / "taylor_green.xmf") == [p.name for p in sim.info.snapshots]
+    assert (d / "notes_000001.h5").read_bytes() == b"my notes"
+    assert (d / "other_000003.h5").exists()

@@ -61,7 +61,9 @@ def test_selected_fields_or_float32_are_not_restartable(tmp_path):
     ).run()
     snap = list_snapshots(tmp_path)[-1]
     with h5py.File(snap) as f:
-        assert set(f["fluid"]) == {"x", "y", "u", "p"} and f["fluid/u"].dtype == np.float32
+        assert (
+            set(f["fluid"]) == {"x", "y", "u", "p", "points"} and f["fluid/u"].dtype == np.float32
+        )
         assert f.attrs["restartable"] == 0
     with pytest.raises(ValueError, match="cannot be restarted exactly"):
         edacsph.Simulation.restart(snap, tf=1.0)

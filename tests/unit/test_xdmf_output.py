@@ -30,7 +30,11 @@ def test_xdmf_indexes_every_snapshot_and_field(tmp_path):
                 n = f[name]["x"].shape[0]
                 assert arr.find("Topology").get("NumberOfElements") == str(n)
                 attrs = {a.get("Name") for a in arr.findall("Attribute")}
-                assert attrs == set(f[name]) - {"x", "y"}
+                assert attrs == set(f[name]) - {"x", "y", "points"}
+                geometry = arr.find("Geometry")
+                assert geometry.get("GeometryType") == "XY"
+                assert geometry.find("DataItem").text == f"{snap.name}:/{name}/points"
+                assert f[name]["points"].shape == (n, 2)
                 for item in arr.iter("DataItem"):
                     if item.get("Format") == "HDF":
                         fname, path = item.text.split(":")

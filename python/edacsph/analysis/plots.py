@@ -32,6 +32,8 @@ def field_values(snap: dict[str, Any], quantity: str) -> np.ndarray:
     """``p`` (pressure), ``speed``, ``vorticity`` (SPH estimate) or any stored property."""
     f = snap["arrays"]["fluid"]
     if quantity == "speed":
+        if "u" not in f or "v" not in f:
+            raise ValueError("quantity 'speed': the snapshot holds no velocity (u, v)")
         return np.hypot(f["u"], f["v"])
     if quantity == "vorticity":
         from .interpolate import vorticity

@@ -16,13 +16,16 @@ from typing import Any
 import h5py
 import numpy as np
 
+from . import validate
+
 # 2: stored rates and recomputed fields in float32, the journal-form EDAC density left out
 FORMAT_VERSION = 2
 _SNAP = re.compile(r"^(?P<case>.+)_(?P<step>\d{6,})\.h5$")
 
 
 def snapshot_name(case: str, step: int) -> str:
-    return f"{case}_{step:06d}.h5"
+    """``CASE_STEP.h5``; ValueError if ``case`` could not be a plain file name."""
+    return f"{validate.check_name(case, 'case name')}_{step:06d}.h5"
 
 
 def write_snapshot(
@@ -40,6 +43,7 @@ def write_snapshot(
     float32: bool = False,
     restartable: bool | None = None,
     constants: dict[str, float] | None = None,
+    layout: dict[str, dict[str, int]] | None = None,
 ) -> Path:
     """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
     rename): a reader never sees a partial file under the final name.
@@ -52,6 +56,11 @@ def write_snapshot(
     ``constants``: values shared by every particle (the smoothing length ``h``), written as
     datasets of their own in every group (they compress to almost nothing) unless the array
     has the property itself.
+
+    Each group also holds ``points``, the positions as one (n, dim) float32 dataset: the XDMF
+    index's geometry (ParaView's Xdmf3 readers take only interleaved coordinates); readers and
+    restarts use ``x``, ``y`` (``z``). ``layout``: a dict filled with {array: {dataset: bytes per
+    value}} of what was written, so that an index can describe the file without opening it.
     """
     if restartable is None:
         restartable = fields is None and not float32
@@ -92,6 +101,14 @@ def write_snapshot(
                 for prop, value in (constants or {}).items():
                     if prop not in g:
                         _dataset(g, prop, np.full(len(pa), float(value)))
+                pos = [np.asarray(pa[a], dtype=np.float32) for a in ("x", "y", "z")[:dim]]
+                _dataset(
+                    g,
+                    validate.POINTS,
+                    np.column_stack(pos) if len(pa) else np.zeros((0, dim), np.float32),
+                )
+                if layout is not None:
+                    layout[name] = {k: g[k].dtype.itemsize for k in g}
         os.replace(tmp, path)
     finally:
         if tmp.exists():
@@ -111,7 +128,7 @@ def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> None:
     g.create_dataset(
         name,
         data=data,
-        chunks=(min(n, 1 << 16),),
+        chunks=(min(n, 1 << 16), *data.shape[1:]),
         compression="gzip",
         compression_opts=4,
         shuffle=True,
@@ -121,20 +138,24 @@ def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> None:
 
 def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:
     """Read a snapshot into a dict: attributes, ``params`` decoded, and ``arrays`` as
-    {name: {prop: ndarray}}."""
+    {name: {prop: ndarray}}.
+
+    Every structure, attribute and size is checked before data is read (``io/validate.py``); a
+    file that is not a well-formed snapshot raises ValueError naming it and what is wrong."""
     path = Path(path)
+    f = validate.open_snapshot(path)
     try:
-        f = h5py.File(path, "r")
-    except OSError as exc:
-        raise ValueError(f"{path}: not a readable HDF5 snapshot ({exc})") from None
-    with f:
-        out: dict[str, Any] = {k: _plain(v) for k, v in f.attrs.items()}
-        if "params" not in out or "t" not in out:
-            raise ValueError(f"{path}: not an edacsph snapshot (missing root attributes)")
-        out["params"] = json.loads(out["params"])
-        out["arrays"] = {
-            name: {k: np.asarray(ds) for k, ds in grp.items()} for name, grp in f.items()
-        }
+        with f:
+            out = validate.read_attributes(path, f)
+            checked = validate.check_arrays(path, f, int(out["dim"]))
+            out["arrays"] = {
+                name: {k: validate.read_dataset(path, name, k, ds) for k, ds in group.items()}
+                for name, group in checked.items()
+            }
+    except (OSError, RuntimeError, KeyError, TypeError) as exc:
+        # HDF5 reports damage where it meets it (a flipped bit in a header, a chunk that does not
+        # inflate): one line naming the file
+        raise ValueError(f"{path}: damaged snapshot ({type(exc).__name__}: {exc})") from None
     return out
 
 
@@ -145,16 +166,6 @@ def list_snapshots(directory: str | os.PathLike) -> list[Path]:
         raise ValueError(f"{d}: no such run directory")
     found = [(int(m["step"]), p) for p in d.iterdir() if (m := _SNAP.match(p.name))]
     return [p for _, p in sorted(found)]
-
-
-def _plain(v: Any) -> Any:
-    if isinstance(v, bytes):
-        return v.decode()
-    if isinstance(v, np.generic):
-        return v.item()
-    if isinstance(v, np.ndarray):
-        return v.tolist()
-    return v
 
 
 def _jsonable(v: Any) -> Any:

@@ -1,8 +1,18 @@
-"""An XDMF index of a run directory, so that ParaView opens the whole run as a time series.
+"""An XDMF index of a run, so that ParaView opens the whole run as a time series.
 
 One temporal collection; each snapshot is a spatial collection with one polyvertex grid per
-particle array (``fluid``, ``wall``): positions as points, every stored property as a node
-attribute. The heavy data stay in the HDF5 snapshots; the .xmf file only points into them.
+particle array (``fluid``, ``wall``): the ``points`` dataset (positions interleaved, float32) as
+geometry, every other stored property as a node attribute. The heavy data stay in the HDF5
+snapshots; the .xmf file only points into them.
+
+Geometry is an ``XY`` (2D) or ``XYZ`` (3D) item of one (n, dim) dataset because that is what every
+ParaView reader takes: the Xdmf3 readers (ParaView's default for .xmf) return no points for
+``X_Y_Z`` items or a ``JOIN`` function and crash on ``X_Y``; the legacy XDMF reader takes all of
+them.
+
+A run keeps its index entries in memory (:class:`XdmfIndex`): a write adds one entry built from
+what it wrote, without opening any earlier snapshot, and a restart reads its run's earlier
+snapshots once.
 """
 
 from __future__ import annotations
@@ -13,72 +23,121 @@ from xml.sax.saxutils import quoteattr
 
 import h5py
 
+from . import validate
 from .hdf5 import list_snapshots
 
 _POS = ("x", "y", "z")
+_HEAD = '<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n<Xdmf Version="3.0"><Domain>'
 
 
-def _item(fname: str, path: str, n: int, dtype: str, prec: int) -> str:
+def _item(fname: str, path: str, dims: str, prec: int) -> str:
     return (
-        f'<DataItem Dimensions="{n}" NumberType="{dtype}" Precision="{prec}" Format="HDF">'
+        f'<DataItem Dimensions="{dims}" NumberType="Float" Precision="{prec}" Format="HDF">'
         f"{fname}:{path}</DataItem>"
     )
 
 
-def write_xdmf(run_dir: str | os.PathLike, name: str | None = None) -> Path:
-    """(Re)write ``CASE.xmf`` in ``run_dir`` indexing every snapshot there; returns its path.
-    Written atomically (temporary file, then rename)."""
-    d = Path(run_dir)
-    snaps = list_snapshots(d)
-    if not snaps:
-        raise ValueError(f"{d}: no snapshots to index")
-    out = []
-    case = None
-    for p in snaps:
-        with h5py.File(p, "r") as f:
-            t = float(f.attrs["t"])
-            step = int(f.attrs["step"])
-            dim = int(f.attrs["dim"])
-            case = str(f.attrs["case"])
-            grids = []
-            for arr, g in f.items():
-                if not isinstance(g, h5py.Group) or "x" not in g:
-                    continue
-                n = g["x"].shape[0]
-                prec = g["x"].dtype.itemsize
-                coords = "".join(
-                    _item(p.name, f"/{arr}/{a}", n, "Float", g[a].dtype.itemsize)
-                    for a in _POS[:dim]
-                )
-                geom_type = "XY" if dim == 2 else "XYZ"
-                join = "JOIN(" + ", ".join(f"${k}" for k in range(dim)) + ")"
-                attrs = "".join(
-                    f'<Attribute Name={quoteattr(k)} AttributeType="Scalar" Center="Node">'
-                    f"{_item(p.name, f'/{arr}/{k}', n, 'Float', ds.dtype.itemsize)}</Attribute>"
-                    for k, ds in g.items()
-                    if k not in _POS[:dim] and ds.ndim == 1
-                )
-                grids.append(
-                    f'<Grid Name={quoteattr(arr)} GridType="Uniform">'
-                    f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>'
-                    f'<Geometry GeometryType="{geom_type}">'
-                    f'<DataItem ItemType="Function" Function="{join}" Dimensions="{n} {dim}" '
-                    f'NumberType="Float" Precision="{prec}">{coords}</DataItem></Geometry>'
-                    f"{attrs}</Grid>"
-                )
-        out.append(
-            f'<Grid Name="step_{step:06d}" GridType="Collection" CollectionType="Spatial">'
-            f'<Time Value="{t!r}"/>{"".join(grids)}</Grid>'
+def snapshot_entry(
+    fname: str, t: float, step: int, dim: int, arrays: dict[str, tuple[int, dict[str, int]]]
+) -> str:
+    """The index entry of one snapshot file ``fname`` (a name in the run directory).
+
+    ``arrays``: {array: (particle count, {dataset: bytes per value})}, as
+    ``write_snapshot(..., layout=)`` reports it. A snapshot without ``points`` (written before
+    it existed) gets a ``JOIN`` geometry, which only the legacy XDMF reader reads."""
+    grids = []
+    for arr, (n, datasets) in arrays.items():
+        if validate.POINTS in datasets:
+            geometry = _item(
+                fname, f"/{arr}/{validate.POINTS}", f"{n} {dim}", datasets[validate.POINTS]
+            )
+        else:
+            coords = "".join(_item(fname, f"/{arr}/{a}", str(n), datasets[a]) for a in _POS[:dim])
+            join = "JOIN(" + ", ".join(f"${k}" for k in range(dim)) + ")"
+            geometry = (
+                f'<DataItem ItemType="Function" Function="{join}" Dimensions="{n} {dim}" '
+                f'NumberType="Float" Precision="{datasets["x"]}">{coords}</DataItem>'
+            )
+        attrs = "".join(
+            f'<Attribute Name={quoteattr(k)} AttributeType="Scalar" Center="Node">'
+            f"{_item(fname, f'/{arr}/{k}', str(n), size)}</Attribute>"
+            for k, size in datasets.items()
+            if k not in _POS[:dim] and k != validate.POINTS
         )
-    xml = (
-        '<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n'
-        '<Xdmf Version="2.0"><Domain>'
-        f'<Grid Name={quoteattr(case or "run")} GridType="Collection" CollectionType="Temporal">'
-        + "\n".join(out)
-        + "</Grid></Domain></Xdmf>\n"
+        grids.append(
+            f'<Grid Name={quoteattr(arr)} GridType="Uniform">'
+            f'<Topology TopologyType="Polyvertex" NumberOfElements="{n}" NodesPerElement="1"/>'
+            f'<Geometry GeometryType="{"XY" if dim == 2 else "XYZ"}">{geometry}</Geometry>'
+            f"{attrs}</Grid>"
+        )
+    return (
+        f'<Grid Name="step_{step:06d}" GridType="Collection" CollectionType="Spatial">'
+        f'<Time Value="{float(t)!r}"/>{"".join(grids)}</Grid>'
     )
-    path = d / f"{name or case}.xmf"
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    tmp.write_text(xml)
-    os.replace(tmp, path)
-    return path
+
+
+def entry_from_file(path: Path, f: h5py.File) -> tuple[int, str]:
+    """(step, index entry) of an open snapshot, its structure checked first."""
+    attrs = validate.read_attributes(path, f)
+    checked = validate.check_arrays(path, f, int(attrs["dim"]))
+    arrays = {}
+    for name, datasets in checked.items():
+        layout = {k: ds.dtype.itemsize for k, ds in datasets.items()}
+        if validate.POINTS in f[name]:
+            layout[validate.POINTS] = f[name][validate.POINTS].dtype.itemsize
+        arrays[name] = (int(datasets["x"].shape[0]), layout)
+    step = int(attrs["step"])
+    return step, snapshot_entry(path.name, attrs["t"], step, int(attrs["dim"]), arrays)
+
+
+class XdmfIndex:
+    """The index ``NAME.xmf`` of one run in ``directory``: entries by step, kept in memory."""
+
+    def __init__(self, directory: str | os.PathLike, name: str) -> None:
+        self.path = Path(directory) / f"{validate.check_name(name, 'index name')}.xmf"
+        self.name = name
+        self.entries: dict[int, str] = {}
+
+    def add(self, step: int, entry: str) -> None:
+        self.entries[int(step)] = entry
+
+    def write(self) -> Path:
+        """Write the index atomically (temporary file, then rename), entries in step order."""
+        body = "\n".join(self.entries[k] for k in sorted(self.entries))
+        xml = (
+            f'{_HEAD}<Grid Name={quoteattr(self.name)} GridType="Collection" '
+            f'CollectionType="Temporal">{body}</Grid></Domain></Xdmf>\n'
+        )
+        tmp = self.path.with_name(f".{self.path.name}.tmp-{os.getpid()}")
+        try:
+            tmp.write_text(xml)
+            os.replace(tmp, self.path)
+        finally:
+            if tmp.exists():
+                tmp.unlink()
+        return self.path
+
+
+def write_xdmf(
+    run_dir: str | os.PathLike, name: str | None = None, run_id: str | None = None
+) -> Path:
+    """(Re)write ``NAME.xmf`` in ``run_dir`` indexing the snapshots there (only those of run
+    ``run_id`` when given; files with a snapshot name that are not snapshots are skipped);
+    returns its path. Reads every snapshot once: a run keeps an :class:`XdmfIndex` instead."""
+    d = Path(run_dir)
+    index = None
+    for p in list_snapshots(d):
+        try:
+            with validate.open_snapshot(p) as f:
+                if run_id is not None and f.attrs.get("run_id") != run_id:
+                    continue
+                step, entry = entry_from_file(p, f)
+                case = str(f.attrs["case"])
+        except (ValueError, OSError, RuntimeError, KeyError):
+            continue
+        if index is None:
+            index = XdmfIndex(d, name or case)
+        index.add(step, entry)
+    if index is None:
+        raise ValueError(f"{d}: no snapshots to index")
+    return index.write()
