@@ -180,6 +180,9 @@ class Simulation:
         self.info = RunInfo(dt=self.dt)
         # snapshots of one run carry its id; a restart continues the run it reads
         self.run_id = str((_restart or {}).get("run_id") or uuid.uuid4().hex)
+        self._legacy_case = (
+            scene.case if _restart is not None and "run_id" not in _restart else None
+        )
         self.overwrite = bool(overwrite)
         self._rundir: RunDir | None = None
         self._index: XdmfIndex | None = None
@@ -346,7 +349,7 @@ class Simulation:
             probe.unlink()
         except OSError as exc:
             raise ValueError(f"output directory {d} is not writable: {exc}") from None
-        self._rundir = RunDir(d, self.run_id)
+        self._rundir = RunDir(d, self.run_id, legacy_case=self._legacy_case)
         own = self._rundir.claim(overwrite=self.overwrite, upto=self.step_count if resuming else -1)
         self._index = XdmfIndex(d, self.scene.case)
         for step, entry in own.items():
@@ -367,9 +370,12 @@ class Simulation:
     def write(self) -> Path | None:
         if self.output_dir is None:
             return None
+        self.output_dir = Path(self.output_dir)
         path = self.output_dir / snapshot_name(self.scene.case, self.step_count)
         sc = self.scene
-        if not self._rundir.locked:  # released when an earlier run() ended: claim it again
+        if self._rundir is None or self._rundir.directory != self.output_dir:
+            self._prepare_output()  # output_dir set or changed after construction
+        elif not self._rundir.locked:  # released when an earlier run() ended: claim it again
             self._rundir.claim(overwrite=self.overwrite, upto=-1)
         layout: dict[str, dict[str, int]] = {}
         try:

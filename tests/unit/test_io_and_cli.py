@@ -343,3 +343,19 @@ def test_stray_files_neither_break_nor_join_the_run(tmp_path):
     assert _indexed(d / "taylor_green.xmf") == [p.name for p in sim.info.snapshots]
     assert (d / "notes_000001.h5").read_bytes() == b"my notes"
     assert (d / "other_000003.h5").exists()
+
+
+def test_restart_from_snapshots_without_run_id(tmp_path):
+    """Snapshots written before run ids: a restart from one continues in its folder (the case's
+    snapshots without an id count as its run), a new run there is refused."""
+    d = tmp_path / "out"
+    _tg_run(d, steps=3)
+    for p in list_snapshots(d):
+        with h5py.File(p, "r+") as f:
+            del f.attrs["run_id"]
+    with pytest.raises(ValueError, match="holds 4 snapshots of another run"):
+        _tg_run(d)
+    start = [p for p in list_snapshots(d) if p.name.endswith("_000001.h5")][0]
+    edacsph.Simulation.restart(start, tf=1e3, max_steps=3, pfreq=1, output_dir=d).run()
+    assert [p.name for p in list_snapshots(d)] == [f"taylor_green_00000{k}.h5" for k in range(4)]
+    assert _indexed(d / "taylor_green.xmf") == [p.name for p in list_snapshots(d)]

@@ -24,10 +24,15 @@ LOCK_NAME = ".edacsph.lock"
 class RunDir:
     """The output directory ``directory`` of run ``run_id``."""
 
-    def __init__(self, directory: str | os.PathLike, run_id: str) -> None:
+    def __init__(
+        self, directory: str | os.PathLike, run_id: str, legacy_case: str | None = None
+    ) -> None:
+        """``legacy_case``: a restart from a snapshot written before snapshots carried a run id
+        counts that case's snapshots without a run id as its own run's."""
         self._lock = None
         self.directory = Path(directory)
         self.run_id = validate.check_name(run_id, "run_id")
+        self.legacy_case = legacy_case
 
     @property
     def locked(self) -> bool:
@@ -87,9 +92,13 @@ class RunDir:
                         continue  # not an edacsph snapshot: not ours to judge or remove
                     rid = f.attrs.get("run_id")
                     rid = rid.decode() if isinstance(rid, bytes) else rid
-                    if rid != self.run_id:
-                        case = f.attrs["case"]
-                        others.append((p, case.decode() if isinstance(case, bytes) else str(case)))
+                    case = f.attrs["case"]
+                    case = case.decode() if isinstance(case, bytes) else str(case)
+                    legacy = (
+                        rid is None and self.legacy_case is not None and case == self.legacy_case
+                    )
+                    if rid != self.run_id and not legacy:
+                        others.append((p, case))
                         continue
                     step, entry = entry_from_file(p, f)
             except (ValueError, OSError, RuntimeError, KeyError):
