@@ -403,6 +403,7 @@ class Simulation:
                 float32=self.output_float32,
                 restartable=self.output_fields is None,
                 layout=layout,
+                points=self.xdmf,  # the index's geometry: not needed without an index
             )
             counts = {name: len(pa) for name, pa in sc.arrays().items()}
             entry = snapshot_entry(

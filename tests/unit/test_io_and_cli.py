@@ -328,6 +328,11 @@ def test_restart_continues_its_own_run_in_its_folder(tmp_path):
 
     steps = [g.get("Name") for g in ET.parse(d / "taylor_green.xmf").getroot().find("Domain/Grid")]
     assert steps == [f"step_00000{k}" for k in range(5)]
+    # the index the restart kept (two read from the files, three appended) is the full rebuild
+    from edacsph.io import write_xdmf
+
+    kept = (d / "taylor_green.xmf").read_bytes()
+    assert write_xdmf(d).read_bytes() == kept
 
 
 def test_stray_files_neither_break_nor_join_the_run(tmp_path):

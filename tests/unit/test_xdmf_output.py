@@ -44,9 +44,9 @@ def test_xdmf_indexes_every_snapshot_and_field(tmp_path):
 
 
 def test_snapshot_sizes(tmp_path):
-    """Bytes per particle of a 2D snapshot: the default (restartable, lossless) and a chosen
-    subset in float32. Measured at nx = 50: 52.6 B (TG, edac), 67.6 B (TG, edac-tv), 41 B (dam
-    break nx = 30, edac); u, v, p in float32: 15.7 B."""
+    """Bytes per particle of a 2D snapshot at step 5: the default (restartable, lossless) and a
+    chosen subset in float32, both with the float32 ``points`` the index needs. Mid-run figures:
+    docs/output.md (benchmarks/snapshot_size.py)."""
     scene = cases.get("taylor_green").make(nx=50)
     d1, d2 = tmp_path / "a", tmp_path / "b"
     edacsph.Simulation(scene, "edac", tf=1e3, max_steps=5, output_dir=d1, pfreq=5).run()
@@ -97,6 +97,39 @@ def test_files_opened_per_write_do_not_grow(tmp_path, monkeypatch):
         per_write.append(len(opened) - before)
     assert per_write == [1] * 30, per_write
     assert len(ET.parse(tmp_path / "taylor_green.xmf").getroot().find("Domain/Grid")) == 30
+
+
+def test_index_bytes_written_per_write_do_not_grow(tmp_path, monkeypatch):
+    """After the first write the index is appended in place: each write puts one entry's bytes
+    on disk, not the whole index; the file is then byte for byte the index rebuilt from the
+    snapshots."""
+    import os
+
+    from edacsph.io import xdmf
+
+    written = []
+    real_pwrite, real_rewrite = os.pwrite, xdmf.XdmfIndex._rewrite
+    rewrites = []
+    monkeypatch.setattr(
+        os, "pwrite", lambda fd, data, off: written.append(len(data)) or real_pwrite(fd, data, off)
+    )
+    monkeypatch.setattr(
+        xdmf.XdmfIndex, "_rewrite", lambda self: rewrites.append(1) or real_rewrite(self)
+    )
+    sim = edacsph.Simulation(
+        cases.get("couette").make(nx=8, layers=3),
+        "edac",
+        tf=1e3,
+        max_steps=40,
+        pfreq=1,
+        output_dir=tmp_path,
+    )
+    sim.run()
+    assert len(rewrites) == 1 and len(written) == 40
+    assert max(written) < 1.01 * min(written), (min(written), max(written))
+    appended = (tmp_path / "couette.xmf").read_bytes()
+    ET.fromstring(appended)
+    assert xdmf.write_xdmf(tmp_path).read_bytes() == appended
 
 
 def test_writes_never_read_earlier_snapshots(tmp_path):
@@ -274,3 +307,20 @@ def test_paraview_readers_open_the_index(tmp_path, dim):
         assert got == sorted((n, attrs) for n, attrs, _, _ in want.values()), res
         zmax = max(z for _, _, z in res["blocks"])
         assert (zmax == 0.0) if dim == 2 else (zmax > 0.5), res
+
+
+def test_no_index_no_points(tmp_path):
+    """xdmf=False: no index and no points dataset (it serves only the index)."""
+    edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10),
+        "edac-tv",
+        tf=1e3,
+        max_steps=1,
+        output_dir=tmp_path,
+        xdmf=False,
+    ).run()
+    assert not list(tmp_path.glob("*.xmf"))
+    for p in list_snapshots(tmp_path):
+        with h5py.File(p) as f:
+            assert "points" not in f["fluid"]
+        assert set(read_snapshot(p)["arrays"]["fluid"]) >= {"x", "y", "u", "v", "p"}

@@ -44,6 +44,7 @@ def write_snapshot(
     restartable: bool | None = None,
     constants: dict[str, float] | None = None,
     layout: dict[str, dict[str, int]] | None = None,
+    points: bool = True,
 ) -> Path:
     """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
     rename): a reader never sees a partial file under the final name.
@@ -57,9 +58,9 @@ def write_snapshot(
     datasets of their own in every group (they compress to almost nothing) unless the array
     has the property itself.
 
-    Each group also holds ``points``, the positions as one (n, dim) float32 dataset: the XDMF
-    index's geometry (ParaView's Xdmf3 readers take only interleaved coordinates); readers and
-    restarts use ``x``, ``y`` (``z``). ``layout``: a dict filled with {array: {dataset: bytes per
+    ``points``: each group also holds ``points``, the positions as one (n, dim) float32 dataset:
+    the XDMF index's geometry (ParaView's Xdmf3 readers take only interleaved coordinates);
+    readers and restarts use ``x``, ``y`` (``z``). ``layout``: a dict filled with {array: {dataset: bytes per
     value}} of what was written, so that an index can describe the file without opening it.
     """
     if restartable is None:
@@ -82,6 +83,7 @@ def write_snapshot(
                 f.attrs[k] = v
             for name, pa in arrays.items():
                 g = f.create_group(name)
+                sizes: dict[str, int] = {}  # what went into the group: bytes per value
                 want = fields.get(name) if isinstance(fields, dict) else fields
                 keep = (
                     pa.properties
@@ -97,18 +99,15 @@ def write_snapshot(
                         single = data.astype(np.float32)
                         if np.array_equal(single, data):  # exact: the run rounded its rates
                             data = single
-                    _dataset(g, prop, data)
+                    sizes[prop] = _dataset(g, prop, data)
                 for prop, value in (constants or {}).items():
-                    if prop not in g:
-                        _dataset(g, prop, np.full(len(pa), float(value)))
-                pos = [np.asarray(pa[a], dtype=np.float32) for a in ("x", "y", "z")[:dim]]
-                _dataset(
-                    g,
-                    validate.POINTS,
-                    np.column_stack(pos) if len(pa) else np.zeros((0, dim), np.float32),
-                )
+                    if prop not in sizes:
+                        sizes[prop] = _dataset(g, prop, np.full(len(pa), float(value)))
+                if points:
+                    pos = [np.asarray(pa[a], dtype=np.float32) for a in ("x", "y", "z")[:dim]]
+                    sizes[validate.POINTS] = _dataset(g, validate.POINTS, np.column_stack(pos))
                 if layout is not None:
-                    layout[name] = {k: g[k].dtype.itemsize for k in g}
+                    layout[name] = sizes
         os.replace(tmp, path)
     finally:
         if tmp.exists():
@@ -116,15 +115,15 @@ def write_snapshot(
     return path
 
 
-def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> None:
+def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> int:
     """Lossless gzip with byte shuffling (both standard HDF5 filters, so ParaView reads them):
     grouping the bytes of each significance together shrinks mid-run SPH fields by about 10 %
     (measured on Taylor-Green, edac-tv, nx = 100 at t = 2). One chunk per array up to 64 Ki
-    values keeps the chunk index small."""
+    values keeps the chunk index small. Returns the bytes per value written."""
     n = len(data)
     if n == 0:
         g.create_dataset(name, data=data, track_times=False)
-        return
+        return data.dtype.itemsize
     g.create_dataset(
         name,
         data=data,
@@ -134,6 +133,7 @@ def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> None:
         shuffle=True,
         track_times=False,
     )
+    return data.dtype.itemsize
 
 
 def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:

@@ -61,7 +61,7 @@ def snapshot_entry(
         attrs = "".join(
             f'<Attribute Name={quoteattr(k)} AttributeType="Scalar" Center="Node">'
             f"{_item(fname, f'/{arr}/{k}', str(n), size)}</Attribute>"
-            for k, size in datasets.items()
+            for k, size in sorted(datasets.items())
             if k not in _POS[:dim] and k != validate.POINTS
         )
         grids.append(
@@ -90,31 +90,86 @@ def entry_from_file(path: Path, f: h5py.File) -> tuple[int, str]:
     return step, snapshot_entry(path.name, attrs["t"], step, int(attrs["dim"]), arrays)
 
 
+_TAIL = b"</Grid></Domain></Xdmf>\n"
+
+
 class XdmfIndex:
-    """The index ``NAME.xmf`` of one run in ``directory``: entries by step, kept in memory."""
+    """The index ``NAME.xmf`` of one run in ``directory``: entries by step, kept in memory.
+
+    :meth:`write` brings the file up to date at a cost independent of the entries already in it:
+    entries added after the last one in the file are appended in place, in one write of the new
+    entries and the closing tags over the old closing tags; anything else (a first write, an
+    entry replaced or added out of order, a file changed by someone else) rewrites the file
+    atomically (temporary file, then rename)."""
 
     def __init__(self, directory: str | os.PathLike, name: str) -> None:
         self.path = Path(directory) / f"{validate.check_name(name, 'index name')}.xmf"
         self.name = name
         self.entries: dict[int, str] = {}
+        self._last: int | None = None  # the last step in the file as written, None: rewrite
+        self._pending: list[int] = []  # steps after it, in order, not yet in the file
+        self._file: tuple[int, int] | None = None  # (inode, size) of the file as written
 
     def add(self, step: int, entry: str) -> None:
-        self.entries[int(step)] = entry
+        step = int(step)
+        if step in self.entries or (self._last is not None and step <= self._last):
+            self._last = None  # a replaced or out-of-order entry: the next write rewrites
+        elif self._pending and step <= self._pending[-1]:
+            self._last = None
+        elif self._last is not None:
+            self._pending.append(step)
+        self.entries[step] = entry
 
     def write(self) -> Path:
-        """Write the index atomically (temporary file, then rename), entries in step order."""
-        body = "\n".join(self.entries[k] for k in sorted(self.entries))
+        """Bring the file on disk up to date with the entries; returns its path."""
+        if self._last is not None and self._unchanged():
+            if self._pending:
+                self._append()
+            return self.path
+        return self._rewrite()
+
+    def _unchanged(self) -> bool:
+        try:
+            st = os.stat(self.path)
+        except OSError:
+            return False
+        return self._file == (st.st_ino, st.st_size)
+
+    def _append(self) -> None:
+        data = "".join("\n" + self.entries[k] for k in self._pending).encode() + _TAIL
+        offset = self._file[1] - len(_TAIL)
+        self._last = None  # until the write below is complete
+        fd = os.open(self.path, os.O_WRONLY)
+        try:
+            done = 0
+            while done < len(data):
+                done += os.pwrite(fd, data[done:], offset + done)
+            st = os.fstat(fd)
+        finally:
+            os.close(fd)
+        self._file = (st.st_ino, st.st_size)
+        self._last = self._pending[-1]
+        self._pending = []
+
+    def _rewrite(self) -> Path:
+        steps = sorted(self.entries)
+        body = "".join("\n" + self.entries[k] for k in steps)
         xml = (
             f'{_HEAD}<Grid Name={quoteattr(self.name)} GridType="Collection" '
-            f'CollectionType="Temporal">{body}</Grid></Domain></Xdmf>\n'
-        )
+            f'CollectionType="Temporal">{body}'
+        ).encode() + _TAIL
         tmp = self.path.with_name(f".{self.path.name}.tmp-{os.getpid()}")
+        self._last = None
         try:
-            tmp.write_text(xml)
+            tmp.write_bytes(xml)
             os.replace(tmp, self.path)
         finally:
             if tmp.exists():
                 tmp.unlink()
+        st = os.stat(self.path)
+        self._file = (st.st_ino, st.st_size)
+        self._last = steps[-1] if steps else None
+        self._pending = []
         return self.path
 
 
