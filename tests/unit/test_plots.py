@@ -79,3 +79,19 @@ def test_cli_plot_and_animate(tmp_path, capsys):
     assert p.exists() and p.stat().st_size > 1000
     assert read_snapshot(list_snapshots(tmp_path)[-1])["t"] == pytest.approx(0.02)
     assert cli.main(["plot", str(tmp_path / "empty")]) == 2
+
+
+def test_plot_and_animate_skip_files_that_are_not_snapshots(tmp_path, capsys):
+    """A stray file named like a snapshot (notes_000007.h5) does not stop plot or animate."""
+    edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10),
+        "edac-tv",
+        tf=1e3,
+        max_steps=4,
+        pfreq=2,
+        output_dir=tmp_path,
+    ).run()
+    (tmp_path / "notes_000007.h5").write_bytes(b"my notes")
+    assert cli.main(["plot", str(tmp_path)]) == 0
+    assert cli.main(["animate", str(tmp_path), "-o", str(tmp_path / "m.gif")]) == 0
+    assert (tmp_path / "m.gif").stat().st_size > 1000

@@ -75,7 +75,7 @@ def _series(files: list[Path]) -> list[dict[str, Any]]:
 
 def case_comparison(run_dir: str | os.PathLike, out: str | os.PathLike) -> Path | None:
     """The case's comparison with its reference, or None for a case without one."""
-    files = list_snapshots(run_dir)
+    files = list_snapshots(run_dir, only_snapshots=True)
     if not files:
         raise ValueError(f"{run_dir}: no snapshots found")
     case = read_snapshot(files[-1])["case"]
@@ -180,7 +180,7 @@ def plot_run(
     """All figures of a run directory, written into it: the last snapshot coloured by each
     quantity, the dam break also near t = 0.6, and the case's comparison. Returns the paths."""
     d = Path(run_dir)
-    files = list_snapshots(d)
+    files = list_snapshots(d, only_snapshots=True)
     if not files:
         raise ValueError(f"{d}: no snapshots found")
     last = read_snapshot(files[-1])
@@ -208,7 +208,7 @@ def animate_run(
     from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
 
     d = Path(run_dir)
-    files = list_snapshots(d)
+    files = list_snapshots(d, only_snapshots=True)
     if not files:
         raise ValueError(f"{d}: no snapshots found")
     use_mp4 = shutil.which("ffmpeg") is not None

@@ -159,13 +159,24 @@ def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:
     return out
 
 
-def list_snapshots(directory: str | os.PathLike) -> list[Path]:
-    """Snapshot files in a run directory, in step order."""
+def list_snapshots(directory: str | os.PathLike, *, only_snapshots: bool = False) -> list[Path]:
+    """Snapshot files in a run directory, in step order. By name; with ``only_snapshots``, files
+    that are not edacsph snapshots (unreadable, or without its root attributes: another
+    program's ``notes_000001.h5``) are left out, at the cost of opening each file once."""
     d = Path(directory)
     if not d.is_dir():
         raise ValueError(f"{d}: no such run directory")
     found = [(int(m["step"]), p) for p in d.iterdir() if (m := _SNAP.match(p.name))]
-    return [p for _, p in sorted(found)]
+    files = [p for _, p in sorted(found)]
+    return [p for p in files if _is_snapshot(p)] if only_snapshots else files
+
+
+def _is_snapshot(path: Path) -> bool:
+    try:
+        with h5py.File(path, "r") as f:
+            return all(k in f.attrs for k in ("format_version", "case", "step", "t"))
+    except (OSError, RuntimeError, ValueError):
+        return False
 
 
 def _jsonable(v: Any) -> Any:
