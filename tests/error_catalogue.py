@@ -873,6 +873,22 @@ CATALOGUE: list[Entry] = [
         "params dx = '0.1' is not a positive finite number",
     ),
     E(
+        "file-h-list",
+        "plot_run",
+        "params with h a list",
+        _bad_file(_params_edit(h=[0.1]), then="plot"),
+        ValueError,
+        r"params h = \[0.1\] is not a positive finite number",
+    ),
+    E(
+        "file-g",
+        "plot_run",
+        "params with g a string",
+        _bad_file(_params_edit(g="down"), then="plot"),
+        ValueError,
+        "params g = 'down' is not a list of finite numbers",
+    ),
+    E(
         "file-options",
         "Simulation.restart",
         "params with scheme_options a list",

@@ -117,7 +117,7 @@ def read_attributes(path: Path, f: h5py.File) -> dict[str, Any]:
     for key in ("format_version", "restartable"):
         if key in out and not _int(out[key]):
             raise ValueError(f"{path}: {key} = {out[key]!r} is not an integer")
-    out["params"] = _params(path, out["params"])
+    out["params"] = _params(path, out["params"], out["case"])
     for key in ("lo", "hi", "periodic"):
         if key in out:
             v = out[key]
@@ -132,7 +132,7 @@ def read_attributes(path: Path, f: h5py.File) -> dict[str, Any]:
     return out
 
 
-def _params(path: Path, raw: Any) -> dict[str, Any]:
+def _params(path: Path, raw: Any, case: str) -> dict[str, Any]:
     if isinstance(raw, bytes):
         raw = raw.decode("utf-8", "replace")
     if not isinstance(raw, str):
@@ -147,7 +147,31 @@ def _params(path: Path, raw: Any) -> dict[str, Any]:
         raise ValueError(
             f"{path}: attribute 'params' is a JSON {type(params).__name__}, not an object"
         )
+    finite = _FINITE_PARAMS | _CASE_PARAMS.get(case, set())
+    for key, v in params.items():
+        if key in _POSITIVE_PARAMS or key in finite:
+            if not (_real(v) and math.isfinite(v)) or (key in _POSITIVE_PARAMS and v <= 0):
+                kind = "positive finite" if key in _POSITIVE_PARAMS else "finite"
+                raise ValueError(f"{path}: params {key} = {v!r} is not a {kind} number")
+    g = params.get("g", [])
+    if not isinstance(g, list) or not all(_real(v) and math.isfinite(v) for v in g):
+        raise ValueError(f"{path}: params g = {g!r} is not a list of finite numbers")
+    if not isinstance(params.get("kernel", ""), str):
+        raise ValueError(f"{path}: params kernel = {params['kernel']!r} is not a kernel name")
     return params
+
+
+# params the package reads as numbers: of every scene, and the flow scales of the built-in cases
+# (a user's own scene may keep anything else in its params)
+_POSITIVE_PARAMS = {"dx", "h", "dt", "c0", "rho0", "hdx"}
+_FINITE_PARAMS = {"nu", "U", "eta", "eta2"}
+_CASE_PARAMS = {
+    "taylor_green": {"L", "Re"},
+    "couette": {"L", "Re"},
+    "poiseuille": {"L", "Re", "fx", "umax"},
+    "cavity": {"L", "Re"},
+    "dam_break": {"W", "H", "tank", "gravity"},
+}
 
 
 def _hard(path: Path, group: h5py.Group, name: str, where: str) -> Any:
