@@ -364,3 +364,17 @@ def test_restart_from_snapshots_without_run_id(tmp_path):
     edacsph.Simulation.restart(start, tf=1e3, max_steps=3, pfreq=1, output_dir=d).run()
     assert [p.name for p in list_snapshots(d)] == [f"taylor_green_00000{k}.h5" for k in range(4)]
     assert _indexed(d / "taylor_green.xmf") == [p.name for p in list_snapshots(d)]
+
+
+def test_second_simulation_in_one_process(tmp_path):
+    """Two Simulation objects, one folder, one process: the second is refused while the first
+    holds the folder (built, not yet run: it may write at any time), with a message saying so;
+    after the first's close(), the folder is free (with overwrite for the first's t = 0 file)."""
+    d = tmp_path / "out"
+    scene = cases.get("taylor_green").make(nx=10)
+    first = edacsph.Simulation(scene, "edac-tv", tf=1e3, max_steps=1, output_dir=d)
+    first.write()
+    with pytest.raises(ValueError, match="another Simulation of this process"):
+        _tg_run(d, overwrite=True)
+    first.close()
+    assert len(_tg_run(d, overwrite=True).info.snapshots) == 3

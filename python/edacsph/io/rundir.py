@@ -72,6 +72,11 @@ class RunDir:
             fh.seek(0)
             holder = fh.read(64).strip() or "unknown"
             fh.close()
+            if holder == str(os.getpid()):
+                raise ValueError(
+                    f"output directory {self.directory} is in use by another Simulation of this "
+                    "process (call its close(), or let it go, before starting another run there)"
+                ) from None
             raise ValueError(
                 f"output directory {self.directory} is in use by another run (process "
                 f"{holder}); wait for it to end or choose another directory"
