@@ -91,6 +91,11 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
         dest="restart_file",
         help="continue from this snapshot (same case; scheme and settings from it)",
     )
+    run.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace another run's snapshots in the output directory (else it is refused)",
+    )
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     _case_arguments(run)
     run.set_defaults(func=_run)
@@ -163,6 +168,7 @@ def _run(args: argparse.Namespace) -> int:
         quiet=args.quiet,
         output_fields=args.fields,
         output_float32=args.float32,
+        overwrite=args.overwrite,
     )
     if not args.quiet:
         print(
@@ -236,6 +242,7 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         quiet=args.quiet,
         output_fields=args.fields,
         output_float32=args.float32,
+        overwrite=args.overwrite,
     )
     info = sim.run()
     if not args.quiet:

@@ -92,8 +92,10 @@ def test_cli_flags_are_the_declared_parameters(capsys):
             assert p.describe() in out
     parser = cli.build_parser()
     args = parser.parse_args(["run", "couette", "--nu", "0.02", "--dim", "3", "--layers", "4"])
-    assert cli._case_flags_given(args) == {"--nu": 0.02, "--dim": 3, "--layers": 4}
-    scene = cli._make_scene(args, cases.get("couette"), schemes.get("edac"))
+    couette = cases.get("couette")
+    values = cli._case_values(args, couette)
+    assert values == {"nu": 0.02, "dim": 3, "layers": 4}
+    scene = couette.make(scheme=schemes.get("edac"), **values)
     assert scene.dim == 3 and scene.params["nu"] == 0.02
     with pytest.raises(ValueError, match="case 'cavity' has no option --nu"):
-        cli._make_scene(args, cases.get("cavity"), schemes.get("edac"))
+        cli._case_values(args, cases.get("cavity"))

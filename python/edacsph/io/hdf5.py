@@ -18,19 +18,20 @@ from typing import Any
 import h5py
 import numpy as np
 
+from . import validate
+
 # 2: stored rates and recomputed fields in float32, the journal-form EDAC density left out
 # 3: ``params`` holds the scene's parameters only; ``scheme_options`` and ``numerics`` beside it
 #    (format 2 merged all three into ``params``)
 FORMAT_VERSION = 3
 #: the format versions a restart reads
 RESTARTABLE_FORMATS = (2, 3)
-#: JSON attributes besides ``params`` (absent from format 2)
-_JSON_ATTRS = ("scheme_options", "numerics")
 _SNAP = re.compile(r"^(?P<case>.+)_(?P<step>\d{6,})\.h5$")
 
 
 def snapshot_name(case: str, step: int) -> str:
-    return f"{case}_{step:06d}.h5"
+    """``CASE_STEP.h5``; ValueError if ``case`` could not be a plain file name."""
+    return f"{validate.check_name(case, 'case name')}_{step:06d}.h5"
 
 
 def write_snapshot(
@@ -50,6 +51,8 @@ def write_snapshot(
     constants: dict[str, float] | None = None,
     scheme_options: dict[str, Any] | None = None,
     numerics: dict[str, Any] | None = None,
+    layout: dict[str, dict[str, int]] | None = None,
+    points: bool = True,
 ) -> Path:
     """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
     rename): a reader never sees a partial file under the final name.
@@ -64,6 +67,12 @@ def write_snapshot(
     has the property itself. ``params`` are the scene's parameters, ``scheme_options`` the
     scheme's options and ``numerics`` the derived parameters (h, c0, dt, ...): each its own JSON
     attribute (docs/output.md).
+
+    ``points``: each group also holds ``points``, the positions as one (n, dim) float32 dataset:
+    the XDMF index's geometry (ParaView's Xdmf3 readers take only interleaved coordinates);
+    readers and restarts use ``x``, ``y`` (``z``). ``layout``: a dict filled with {array:
+    {dataset: bytes per value}} of what was written, so that an index can describe the file
+    without opening it.
     """
     if restartable is None:
         restartable = fields is None and not float32
@@ -85,6 +94,7 @@ def write_snapshot(
                 f.attrs[k] = v
             for name, pa in arrays.items():
                 g = f.create_group(name)
+                sizes: dict[str, int] = {}  # what went into the group: bytes per value
                 want = fields.get(name) if isinstance(fields, dict) else fields
                 keep = (
                     pa.properties
@@ -100,10 +110,15 @@ def write_snapshot(
                         single = data.astype(np.float32)
                         if np.array_equal(single, data):  # exact: the run rounded its rates
                             data = single
-                    _dataset(g, prop, data)
+                    sizes[prop] = _dataset(g, prop, data)
                 for prop, value in (constants or {}).items():
-                    if prop not in g:
-                        _dataset(g, prop, np.full(len(pa), float(value)))
+                    if prop not in sizes:
+                        sizes[prop] = _dataset(g, prop, np.full(len(pa), float(value)))
+                if points:
+                    pos = [np.asarray(pa[a], dtype=np.float32) for a in ("x", "y", "z")[:dim]]
+                    sizes[validate.POINTS] = _dataset(g, validate.POINTS, np.column_stack(pos))
+                if layout is not None:
+                    layout[name] = sizes
         os.replace(tmp, path)
     finally:
         if tmp.exists():
@@ -111,43 +126,48 @@ def write_snapshot(
     return path
 
 
-def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> None:
+def _dataset(g: h5py.Group, name: str, data: np.ndarray) -> int:
     """Lossless gzip with byte shuffling (both standard HDF5 filters, so ParaView reads them):
     grouping the bytes of each significance together puts the slowly varying high bytes of
     smooth fields side by side, where gzip finds their repeats. One chunk per array up to 64 Ki
-    values keeps the chunk index small."""
+    values keeps the chunk index small. Returns the bytes per value written."""
     n = len(data)
     if n == 0:
         g.create_dataset(name, data=data, track_times=False)
-        return
+        return data.dtype.itemsize
     g.create_dataset(
         name,
         data=data,
-        chunks=(min(n, 1 << 16),),
+        chunks=(min(n, 1 << 16), *data.shape[1:]),
         compression="gzip",
         compression_opts=4,
         shuffle=True,
         track_times=False,
     )
+    return data.dtype.itemsize
 
 
 def read_snapshot(path: str | os.PathLike) -> dict[str, Any]:
     """Read a snapshot into a dict: attributes, ``params``, ``scheme_options`` and ``numerics``
     decoded (the last two empty dicts for format 2, whose ``params`` held all three), and
-    ``arrays`` as {name: {prop: ndarray}}."""
+    ``arrays`` as {name: {prop: ndarray}}.
+
+    Every structure, attribute and size is checked before data is read (``io/validate.py``); a
+    file that is not a well-formed snapshot raises ValueError naming it and what is wrong."""
     path = Path(path)
+    f = validate.open_snapshot(path)
     try:
-        f = h5py.File(path, "r")
-    except OSError as exc:
-        raise ValueError(f"{path}: not a readable HDF5 snapshot ({exc})") from None
-    with f:
-        out: dict[str, Any] = {k: _plain(v) for k, v in f.attrs.items()}
-        if "params" not in out or "t" not in out:
-            raise ValueError(f"{path}: not an edacsph snapshot (missing root attributes)")
-        _decode_json_attrs(out)
-        out["arrays"] = {
-            name: {k: np.asarray(ds) for k, ds in grp.items()} for name, grp in f.items()
-        }
+        with f:
+            out = validate.read_attributes(path, f)
+            checked = validate.check_arrays(path, f, int(out["dim"]))
+            out["arrays"] = {
+                name: {k: validate.read_dataset(path, name, k, ds) for k, ds in group.items()}
+                for name, group in checked.items()
+            }
+    except (OSError, RuntimeError, KeyError, TypeError) as exc:
+        # HDF5 reports damage where it meets it (a flipped bit in a header, a chunk that does not
+        # inflate): one line naming the file
+        raise ValueError(f"{path}: damaged snapshot ({type(exc).__name__}: {exc})") from None
     return out
 
 
@@ -157,12 +177,6 @@ def _write_json_attrs(f: h5py.File, **attrs: dict[str, Any] | None) -> None:
             f.attrs[name] = json.dumps(value, sort_keys=True, default=_jsonable)
 
 
-def _decode_json_attrs(out: dict[str, Any]) -> None:
-    out["params"] = json.loads(out["params"])
-    for name in _JSON_ATTRS:
-        out[name] = json.loads(out[name]) if name in out else {}
-
-
 def snapshot_params(snap: dict[str, Any]) -> dict[str, Any]:
     """Every parameter of a snapshot read by :func:`read_snapshot`, by name: the derived ones
     (``numerics``: h, dx, c0, kernel, dt, ...) and the scene's (``params``), the scene's value
@@ -170,23 +184,24 @@ def snapshot_params(snap: dict[str, Any]) -> dict[str, Any]:
     return {**snap.get("numerics", {}), **snap["params"]}
 
 
-def list_snapshots(directory: str | os.PathLike) -> list[Path]:
-    """Snapshot files in a run directory, in step order."""
+def list_snapshots(directory: str | os.PathLike, *, only_snapshots: bool = False) -> list[Path]:
+    """Snapshot files in a run directory, in step order. By name; with ``only_snapshots``, files
+    that are not edacsph snapshots (unreadable, or without its root attributes: another
+    program's ``notes_000001.h5``) are left out, at the cost of opening each file once."""
     d = Path(directory)
     if not d.is_dir():
         raise ValueError(f"{d}: no such run directory")
     found = [(int(m["step"]), p) for p in d.iterdir() if (m := _SNAP.match(p.name))]
-    return [p for _, p in sorted(found)]
+    files = [p for _, p in sorted(found)]
+    return [p for p in files if _is_snapshot(p)] if only_snapshots else files
 
 
-def _plain(v: Any) -> Any:
-    if isinstance(v, bytes):
-        return v.decode()
-    if isinstance(v, np.generic):
-        return v.item()
-    if isinstance(v, np.ndarray):
-        return v.tolist()
-    return v
+def _is_snapshot(path: Path) -> bool:
+    try:
+        with h5py.File(path, "r") as f:
+            return all(k in f.attrs for k in ("format_version", "case", "step", "t"))
+    except (OSError, RuntimeError, ValueError):
+        return False
 
 
 def _jsonable(v: Any) -> Any:
