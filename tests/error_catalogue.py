@@ -596,6 +596,22 @@ CATALOGUE: list[Entry] = [
         "too large for the periodic axis x",
     ),
     E(
+        "run-mach",
+        "Simulation",
+        "a sound speed too small for the flow (Mach 0.5)",
+        _sim(c0=2.0),
+        ValueError,
+        r"Mach = 0.5 > 0.3",
+    ),
+    E(
+        "run-mach-scene",
+        "Simulation",
+        "initial velocities 4x the scene's U (Mach 0.38 at c0 = 10 U)",
+        _sim(lambda: _with(_tg, lambda s: s.fluid.u.__imul__(4.0))),
+        ValueError,
+        r"too small for the flow speed 3.8\d*: Mach = 0.38",
+    ),
+    E(
         "run-unwritable",
         "Simulation",
         "an unwritable output directory",
@@ -715,6 +731,13 @@ CLI_CATALOGUE = [
     ("cli-kernel", ["run", "taylor_green", "--kernel", "gauss"], 2, "unknown kernel 'gauss'"),
     ("cli-nocommand", [], 2, "argument command"),
     ("cli-unknownflag", ["run", "taylor_green", "--colour", "red"], 2, "unrecognized arguments"),
+    ("cli-mach", ["run", "taylor_green", "--nx", "10", "--c0", "2"], 2, "Mach = 0.5 > 0.3"),
+    (
+        "cli-blowup-finite",
+        ["run", "taylor_green", "--nx", "20", "--dt", "0.11", "--tf", "100", "--no-plots", "-q"],
+        3,
+        "blow-up at step 2, t = 0.22",
+    ),
     (
         "cli-restart-missing",
         ["run", "taylor_green", "--restart-file", "/nonexistent.h5"],

@@ -178,6 +178,17 @@ void export_system(py::module_& m, const char* name) {
           },
           py::arg("wall"), py::arg("props"))
       .def(
+          "first_beyond",
+          [](const S& s, bool wall, const std::vector<std::string>& props, const std::vector<double>& bounds) {
+            if (wall && !s.has_wall()) return std::tuple<std::string, std::int64_t, double>{"", -1, 0.0};
+            return first_beyond(wall ? s.wall() : s.fluid(), props, bounds);
+          },
+          py::arg("wall"), py::arg("props"), py::arg("bounds"),
+          "(property, index, value) of the first |value| beyond its bound (NaN included), or ('', -1, 0).")
+      .def(
+          "kinetic_energy", [](const S& s) { return kinetic_energy(s.fluid()); },
+          "sum m |u|^2 / 2 over the fluid, the same bits for any thread count.")
+      .def(
           "neighbor_lists",
           [](const S& s) {
             py::dict d;

@@ -92,6 +92,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="continue from this snapshot (same case; scheme and settings from it)",
     )
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    run.add_argument(
+        "--allow-high-mach",
+        dest="allow_high_mach",
+        action="store_true",
+        help="run (with a warning) although the Mach number U/c0 is above 0.3",
+    )
     run.set_defaults(func=_run)
 
     run.add_argument(
@@ -193,6 +199,7 @@ def _run(args: argparse.Namespace) -> int:
         quiet=args.quiet,
         output_fields=args.fields,
         output_float32=args.float32,
+        allow_high_mach=args.allow_high_mach,
     )
     if not args.quiet:
         print(
@@ -201,8 +208,8 @@ def _run(args: argparse.Namespace) -> int:
             f"tf = {tf:g}, output in {outdir}/"
         )
     info = sim.run()
+    errs = case.errors(scene, sim.t) if hasattr(case, "errors") else {}
     if not args.quiet:
-        errs = case.errors(scene, sim.t) if hasattr(case, "errors") else {}
         print(
             f"edacsph: done: {info.steps} steps to t = {info.t:.6g} in {info.wall_time:.2f} s "
             f"({info.particle_steps_per_second / 1e6:.3g} M particle-steps/s), "
@@ -221,7 +228,31 @@ def _run(args: argparse.Namespace) -> int:
         paths = plot_run(outdir)
         if not args.quiet:
             print(f"edacsph: figures: {', '.join(str(p) for p in paths)}")
+    lost = flow_lost(case, scheme.name, errs)
+    if lost:
+        print(f"edacsph: {lost}", file=sys.stderr if args.quiet else sys.stdout)
     return 0
+
+
+def flow_lost(case: Any, scheme: str, errs: dict[str, Any]) -> str | None:
+    """A message when the case says the finished run lost its flow (``FLOW_LOST``: the error,
+    the value above which the flow is lost, the scheme that serves the case), else None."""
+    spec = getattr(case, "FLOW_LOST", None)
+    if not spec or spec[0] not in errs:
+        return None
+    key, limit, serves = spec
+    value = errs[key]
+    if not (isinstance(value, (int, float)) and value > limit):
+        return None
+    advice = (
+        f"use --scheme {serves}, which serves this case"
+        if scheme != serves
+        else "refine --nx or shorten --dt"
+    )
+    return (
+        f"warning: the run finished but lost its flow: {key} = {value:.3g} > {limit:g} with "
+        f"{scheme}; {advice}"
+    )
 
 
 def _plot(args: argparse.Namespace) -> int:

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
+from . import _core, _guard
 from . import schemes as _schemes
 from .io.hdf5 import FORMAT_VERSION, snapshot_name, write_snapshot
 from .io.xdmf import write_xdmf
@@ -86,6 +86,8 @@ class Simulation:
     output_fields, output_float32, xdmf : what a snapshot holds (``docs/output.md``)
     single_precision_rates, rate_bits : the rates carried between steps are float32 values of
         ``rate_bits`` significant bits (default 16; 24 is plain float32); False keeps float64
+    allow_high_mach : run (with a warning) although the flow's Mach number V/c0 is above 0.3,
+        which is otherwise refused (``docs/schemes.md``, "When a run is stopped")
     """
 
     def __init__(
@@ -106,6 +108,7 @@ class Simulation:
         xdmf: bool = True,
         single_precision_rates: bool = True,
         rate_bits: int = 16,
+        allow_high_mach: bool = False,
         _restart: dict | None = None,
         **scheme_options: Any,
     ) -> None:
@@ -144,6 +147,7 @@ class Simulation:
         if not (math.isfinite(self.dt) and self.dt > 0):
             raise ValueError(f"dt must be a positive finite number, got {dt!r}")
         self.params["dt"] = self.dt
+        _guard.check_mach(scene, float(self.params["c0"]), bool(allow_high_mach))
         # Carried rates rounded to rate_bits significant bits of a float32 (see _round_rates):
         # exact restarts from snapshots of up to 22 bytes a particle less; False keeps them in
         # float64.
@@ -184,6 +188,8 @@ class Simulation:
             # so that the run reaches the same bits as one never interrupted.
             self.t = float(_restart["t"])
             self.step_count = int(_restart["step"])
+        # the state the blow-up bounds are measured from (a restart: the snapshot's)
+        self._reference = _guard.reference(scene, float(self.params["c0"]))
 
     @classmethod
     def restart(
@@ -384,17 +390,20 @@ class Simulation:
         names = self.scheme.evolved() + self.scheme.stored_rates(self.scene.dim)
         return [p for p in dict.fromkeys(names) if p in self.scene.fluid]
 
-    def _check(self, props: list[str]) -> None:
-        """Stop with a message naming step, time and quantity when the state is invalid: a
-        non-finite evolved property or carried rate (the next step would use it, and a snapshot
-        would keep it), or a particle outside the box. ``props``: _checked_properties(), which
-        run() finds once rather than every step."""
-        name, idx = self.system.first_non_finite(False, props)
-        if idx >= 0:
-            raise BlowUpError(
-                f"blow-up at step {self.step_count}, t = {self.t:.6g}: fluid particle {idx} has "
-                f"non-finite {name}"
-            )
+    def _bounds(self) -> _guard.Bounds:
+        """The bounds the state must keep for this run (found once per run: _guard.Bounds)."""
+        checked = self._checked_properties()
+        return _guard.Bounds(self.scene, float(self.params["c0"]), self._reference, checked)
+
+    def _check(self, bounds: _guard.Bounds) -> None:
+        """Stop with a message naming step, time, quantity and particle when the state is
+        invalid: an evolved property or carried rate non-finite or beyond its physical bound
+        (the next step would use it, and a snapshot would keep it), kinetic energy grown with
+        nothing to feed it, or a particle outside the box. ``bounds``: _bounds(), which run()
+        finds once rather than every step."""
+        what = bounds.violation(self.system, self.scene)
+        if what is not None:
+            raise BlowUpError(f"blow-up at step {self.step_count}, t = {self.t:.6g}: {what}")
         sc = self.scene
         for a, ax in enumerate("xyz"[: sc.dim]):
             if sc.periodic[a]:
@@ -423,7 +432,7 @@ class Simulation:
         steps_done = 0
         progress = Progress(self.t, self.tf, n, quiet=self.quiet)
         stop: list[str] = []
-        checked = self._checked_properties()  # fixed for the run: found once
+        bounds = self._bounds()  # fixed for the run: found once
         restore = _install_stop_handlers(stop)
         try:
             while self.t < self.tf * (1 - 1e-12):
@@ -441,7 +450,7 @@ class Simulation:
                 self.step_count += 1
                 steps_done += 1
                 self.t = self.t + dt
-                self._check(checked)
+                self._check(bounds)
                 if self.step_count % self.pfreq == 0:
                     self.write()
                 progress.update(self.t, self.step_count)

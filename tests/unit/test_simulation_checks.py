@@ -68,7 +68,7 @@ def test_blow_up_stops_with_message_and_keeps_last_snapshot(tmp_path):
     sim.dt *= 50
     with pytest.raises(
         edacsph.BlowUpError,
-        match=r"blow-up at step \d+, t = .*(non-finite|escaped|outside the box|not finite)",
+        match=r"blow-up at step \d+, t = .*(non-finite|escaped|outside the box|not finite|beyond)",
     ):
         sim.run()
     snaps = list_snapshots(tmp_path)

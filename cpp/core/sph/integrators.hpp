@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -187,6 +188,74 @@ std::pair<std::string, std::int64_t> first_non_finite(const ParticleArray<D>& pa
       if (!std::isfinite(cols[k][i])) return {props[k], i};
   }
   return {"", -1};
+}
+
+// First value beyond its bound among the named properties: (property, index, value), or
+// ("", -1, 0) when every |v| <= bound. NaN is beyond any bound and a bound of DBL_MAX screens for
+// non-finite values only. The bounds are the blow-up guard's (docs/schemes.md, "When a run is
+// stopped"): a count of the values beyond, vectorised, each thread over its own contiguous chunk;
+// the index search only for a property that failed. Small arrays run on one thread: waking the
+// others would cost more than the scan.
+template <int D>
+std::tuple<std::string, std::int64_t, double> first_beyond(const ParticleArray<D>& pa,
+                                                           const std::vector<std::string>& props,
+                                                           const std::vector<double>& bounds) {
+  if (bounds.size() != props.size()) throw InputError("first_beyond: one bound per property");
+  const auto n = static_cast<std::int64_t>(pa.size());
+  std::vector<const double*> cols;
+  for (const auto& name : props) cols.push_back(pa.data(name));
+  std::vector<int> bad(cols.size(), 0);
+  const bool parallel = n * static_cast<std::int64_t>(cols.size()) > (std::int64_t{1} << 18);
+#pragma omp parallel if (parallel)
+  {
+    const auto [b, e] = thread_share(n, thread_num(), num_threads());
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      const double* v = cols[k];
+      const double lim = bounds[k];
+      std::int64_t beyond = 0;
+#pragma omp simd reduction(+ : beyond)
+      for (std::int64_t i = b; i < e; ++i) beyond += !(std::fabs(v[i]) <= lim);
+      if (beyond) {
+#pragma omp atomic write
+        bad[k] = 1;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    if (!bad[k]) continue;
+    for (std::int64_t i = 0; i < n; ++i)
+      if (!(std::fabs(cols[k][i]) <= bounds[k])) return {props[k], i, cols[k][i]};
+  }
+  return {"", -1, 0.0};
+}
+
+// Kinetic energy sum_i m_i |u_i|^2 / 2. Fixed blocks of particles, each summed in one order and
+// joined in block order: the same bits for any thread count (the guard's decision must not
+// depend on it).
+template <int D>
+double kinetic_energy(const ParticleArray<D>& pa) {
+  constexpr std::int64_t kBlock = 4096;
+  const auto n = static_cast<std::int64_t>(pa.size());
+  const std::int64_t nb = (n + kBlock - 1) / kBlock;
+  const double* m = pa.data("m");
+  std::array<const double*, D> vel{};
+  for (int a = 0; a < D; ++a) vel[a] = pa.data(ParticleArray<D>::velocity_names[a]);
+  std::vector<double> part(static_cast<std::size_t>(nb), 0.0);
+#pragma omp parallel for schedule(static) if (n > (std::int64_t{1} << 16))
+  for (std::int64_t q = 0; q < nb; ++q) {
+    const std::int64_t b = q * kBlock, e = std::min(n, b + kBlock);
+    double s = 0.0;
+#pragma omp simd reduction(+ : s)
+    for (std::int64_t i = b; i < e; ++i) {
+      double u2 = 0.0;
+      for (int a = 0; a < D; ++a) u2 += vel[a][i] * vel[a][i];
+      s += m[i] * u2;
+    }
+    part[static_cast<std::size_t>(q)] = s;
+  }
+  double e = 0.0;
+  for (double s : part) e += s;
+  return 0.5 * e;
 }
 
 // One transport-velocity kick and drift along one axis, inside a parallel region (no barrier):

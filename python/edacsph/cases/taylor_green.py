@@ -16,6 +16,9 @@ NAME = "taylor_green"
 DESCRIPTION = "Taylor-Green vortex, periodic unit square, exact decaying solution"
 DEFAULT_SCHEME = "edac-tv"
 DEFAULTS = dict(nx=50, re=100.0, U=1.0, L=1.0, rho0=1.0, tf=2.0, perturb=0.0, seed=1)
+#: a finished run has lost the flow when this error is above this value; this scheme serves the
+#: case (a decay error of 0.5: the vortex's amplitude wrong by half)
+FLOW_LOST = ("decay", 0.5, "edac-tv")
 
 
 def make(
