@@ -121,6 +121,41 @@ def _fluid_in_wall():
     return s
 
 
+def _resized(tmp):
+    scene = _channel()
+    sim = edacsph.Simulation(scene, "edac", tf=0.01)
+    scene.wall.resize(len(scene.wall) - 5)
+    sim.run()
+
+
+def _replaced(tmp):
+    scene = _tg()
+    sim = edacsph.Simulation(scene, "edac-tv", tf=0.01)
+    scene.fluid = _tg().fluid
+    sim.run()
+
+
+def _busy(tmp):
+    import threading
+    import time
+
+    sim = edacsph.Simulation(_tg(nx=30), "edac-tv", tf=1e9, max_steps=300)
+    worker = threading.Thread(target=sim.run)
+    worker.start()
+    try:
+        while sim.step_count == 0 and worker.is_alive():
+            time.sleep(0.001)
+        sim.run()
+    finally:
+        worker.join()
+
+
+def _empty_fluid():
+    s = _tg()
+    s.fluid.resize(0)
+    return s
+
+
 def _unwritable(tmp):
     blocker = tmp / "file"
     blocker.write_text("x")
@@ -610,6 +645,38 @@ CATALOGUE: list[Entry] = [
         _sim(lambda: _with(_tg, lambda s: s.fluid.u.__imul__(4.0))),
         ValueError,
         r"too small for the flow speed 3.8\d*: Mach = 0.38",
+    ),
+    E(
+        "run-empty",
+        "Simulation",
+        "a fluid array with no particles",
+        _sim(_empty_fluid),
+        ValueError,
+        "has no particles: nothing to run",
+    ),
+    E(
+        "run-resized",
+        "Simulation.run",
+        "a wall array resized after the Simulation was built",
+        _resized,
+        ValueError,
+        "the wall array was resized from",
+    ),
+    E(
+        "run-replaced",
+        "Simulation.run",
+        "the scene's fluid array replaced after the Simulation was built",
+        _replaced,
+        ValueError,
+        "fluid array was replaced",
+    ),
+    E(
+        "run-busy",
+        "Simulation.run",
+        "run() called while the same Simulation runs in another thread",
+        _busy,
+        RuntimeError,
+        "already running in another thread",
     ),
     E(
         "run-unwritable",

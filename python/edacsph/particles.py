@@ -42,6 +42,9 @@ class ParticleArray:
                 raise ValueError(f"property {k!r} has {ln} values, expected {n}")
         core_cls = _core.ParticleArray2D if dim == 2 else _core.ParticleArray3D
         object.__setattr__(self, "_pa", core_cls(name, int(n)))
+        # set while a Simulation steps this array (Simulation._claim): changes of its size or
+        # columns are refused then, since the core is reading them on other threads
+        object.__setattr__(self, "_in_use", False)
         self.set(**props)
 
     # -- sizes and names -------------------------------------------------------------------
@@ -76,13 +79,23 @@ class ParticleArray:
         if not isinstance(name, str) or not name.isidentifier():
             raise ValueError(f"property name must be an identifier, got {name!r}")
         existed = self._pa.has(name)
+        if not existed:
+            self._refuse_if_in_use(f"add property {name!r}")
         self._pa.add_property(name, 0.0)
         if not existed or np.ndim(value) > 0 or value != 0.0:
             self[name] = value
         return self[name]
 
     def remove_property(self, name: str) -> None:
+        self._refuse_if_in_use(f"remove property {name!r}")
         self._pa.remove_property(name)
+
+    def _refuse_if_in_use(self, what: str) -> None:
+        if self.__dict__.get("_in_use"):
+            raise RuntimeError(
+                f"particle array {self.name!r} is being stepped by a running Simulation: cannot "
+                f"{what} now (wait for the run to return)"
+            )
 
     def set(self, **props: Any) -> None:
         """Set (adding where needed) several properties at once."""
@@ -134,11 +147,13 @@ class ParticleArray:
         """Change the particle count (new entries are zero). Views taken before no longer alias."""
         if not isinstance(n, (int, np.integer)) or n < 0:
             raise ValueError(f"particle count must be a non-negative integer, got {n!r}")
+        self._refuse_if_in_use("resize it")
         self._pa.resize(int(n))
 
     def permute(self, perm: Any) -> None:
         """Reorder every property in place: new index k takes old index ``perm[k]``."""
         p = np.ascontiguousarray(perm, dtype=np.int64)
+        self._refuse_if_in_use("reorder it")
         self._pa.permute(p)
 
     def sort_by_cell(self, cell_size: float, lo: Any, hi: Any, periodic: Any = None) -> np.ndarray:
@@ -150,6 +165,7 @@ class ParticleArray:
 
         lo_a, hi_a = box_bounds(lo, hi, self.dim)
         per = periodic_flags(periodic, self.dim)
+        self._refuse_if_in_use("reorder it")
         perm = self._pa.cell_order(list(lo_a), list(hi_a), per, positive(cell_size, "cell_size"))
         self._pa.permute(perm)
         return perm

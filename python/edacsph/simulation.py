@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import math
 import operator
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -141,6 +144,10 @@ class Simulation:
         self.xdmf = bool(xdmf)
         self.t = 0.0
         self.step_count = 0
+        if not len(scene.fluid):
+            raise ValueError(
+                f"the scene's fluid array {scene.fluid.name!r} has no particles: nothing to run"
+            )
         self.scheme.check_scene(scene)
         self.params = self.scheme.configure(scene)
         self.dt = self.scheme.stable_dt(scene) if dt is None else float(dt)
@@ -178,11 +185,14 @@ class Simulation:
         self.info = RunInfo(dt=self.dt)
         if self.output_dir is not None:
             self._prepare_output()
+        self._lock = threading.Lock()
+        self._layout = self._layout_now()
         if _restart is None:
-            self.scheme.init_state(scene)
-            self.system.update_neighbors(True)
-            self.scheme.evaluate(self.system, self.t)
-            self._round_rates()
+            with self._claim():
+                self.scheme.init_state(scene)
+                self.system.update_neighbors(True)
+                self.scheme.evaluate(self.system, self.t)
+                self._round_rates()
         else:
             # The snapshot holds the rates of the last evaluation: continue with them, unchanged,
             # so that the run reaches the same bits as one never interrupted.
@@ -307,6 +317,67 @@ class Simulation:
                 f"(closer than dx/2 to wall particle {int(j[k]) - nf})"
             )
 
+    def _layout_now(self) -> tuple:
+        """What the core system was built for: each array's object, size and properties."""
+        return tuple(
+            (name, pa.core, len(pa), frozenset(pa.properties))
+            for name, pa in (("fluid", self.scene.fluid), ("wall", self.scene.wall))
+            if pa is not None
+        )
+
+    def _check_layout(self) -> None:
+        """Refuse to step arrays that were replaced, resized or lost a property after the
+        Simulation was built: its neighbour lists and cell lists are sized for the old ones."""
+        now = {k[0]: k for k in self._layout_now()}
+        for name, core, n, props in self._layout:
+            cur = now.get(name)
+            if cur is None or cur[1] is not core:
+                raise ValueError(
+                    f"the scene's {name} array was replaced after the Simulation was built; "
+                    "build a new Simulation for the new arrays"
+                )
+            if cur[2] != n:
+                raise ValueError(
+                    f"the {name} array was resized from {n} to {cur[2]} particles after the "
+                    "Simulation was built (its neighbour lists are sized for the old count); "
+                    "build a new Simulation"
+                )
+            lost = sorted(props - cur[3])
+            if lost:
+                raise ValueError(
+                    f"the {name} array lost property {lost[0]!r} after the Simulation was "
+                    "built; build a new Simulation"
+                )
+
+    @contextmanager
+    def _claim(self) -> Iterator[None]:
+        """Step this Simulation and its arrays from one thread at a time: a second caller (this
+        Simulation from another thread, or another Simulation over the same arrays) is refused
+        rather than racing the core on shared lists and buffers."""
+        if not self._lock.acquire(blocking=False):
+            raise RuntimeError(
+                "this Simulation is already running in another thread; a Simulation runs one "
+                "call at a time (use one Simulation, with its own scene, per thread)"
+            )
+        claimed: list[Any] = []
+        try:
+            with _ARRAYS_LOCK:
+                for _, pa in self.scene.arrays().items():
+                    if pa._in_use:
+                        raise RuntimeError(
+                            f"particle array {pa.name!r} is being stepped by another running "
+                            "Simulation; give each Simulation its own scene"
+                        )
+                for pa in self.scene.arrays().values():
+                    pa._in_use = True
+                    claimed.append(pa)
+            yield
+        finally:
+            with _ARRAYS_LOCK:
+                for pa in claimed:
+                    pa._in_use = False
+            self._lock.release()
+
     def _build_system(self) -> Any:
         sc = self.scene
         cls = _core.System2D if sc.dim == 2 else _core.System3D
@@ -423,8 +494,15 @@ class Simulation:
 
         SIGINT or SIGTERM during the run stop it after the current step: a final snapshot is
         written and :class:`Interrupted` is raised. A blow-up raises :class:`BlowUpError` and
-        writes nothing more (the last snapshot on disk is the last good state).
+        writes nothing more (the last snapshot on disk is the last good state). A call while
+        this Simulation (or another over the same arrays) runs in another thread raises
+        RuntimeError; arrays resized or replaced since it was built raise ValueError.
         """
+        with self._claim():
+            self._check_layout()
+            return self._run()
+
+    def _run(self) -> RunInfo:
         n = len(self.scene.fluid)
         if self.step_count == 0:
             self.write()
@@ -471,6 +549,10 @@ class Simulation:
                 f"stopped by {stop[0]} at step {self.step_count}, t = {self.t:.6g}{where}"
             )
         return self.info
+
+
+# guards the claim of particle arrays by running Simulations (Simulation._claim)
+_ARRAYS_LOCK = threading.Lock()
 
 
 class Interrupted(RuntimeError):
