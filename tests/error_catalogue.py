@@ -769,6 +769,14 @@ CATALOGUE: list[Entry] = [
         "whole multiples",
     ),
     E(
+        "case-memory",
+        "cases",
+        "a lattice too large for the machine's memory",
+        lambda t: _tg(nx=200_000),
+        ValueError,
+        "a lattice of 40,000,000,000 points would need about",
+    ),
+    E(
         "threads",
         "set_threads",
         "zero threads",
@@ -798,6 +806,18 @@ CLI_CATALOGUE = [
     ("cli-kernel", ["run", "taylor_green", "--kernel", "gauss"], 2, "unknown kernel 'gauss'"),
     ("cli-nocommand", [], 2, "argument command"),
     ("cli-unknownflag", ["run", "taylor_green", "--colour", "red"], 2, "unrecognized arguments"),
+    (
+        "cli-memory",
+        ["run", "taylor_green", "--nx", "20000"],
+        2,
+        "a run of 400,000,000 particles with edac-tv would need about",
+    ),
+    (
+        "cli-fields-plots",
+        ["run", "taylor_green", "--nx", "10", "--fields", "p"],
+        2,
+        "the figures written at the end of the run need u, v",
+    ),
     ("cli-mach", ["run", "taylor_green", "--nx", "10", "--c0", "2"], 2, "Mach = 0.5 > 0.3"),
     (
         "cli-blowup-finite",

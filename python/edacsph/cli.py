@@ -160,9 +160,11 @@ def _scheme_options(args: argparse.Namespace, scheme_cls: Any) -> dict[str, Any]
 
 def _run(args: argparse.Namespace) -> int:
     from . import cases, schemes
+    from ._memory import memory_budget
     from .simulation import Simulation
 
     case = cases.get(args.case)
+    _check_plot_fields(args)
     if args.restart_file:
         return _restart(args, case)
     scheme_name = args.scheme or case.DEFAULT_SCHEME
@@ -184,9 +186,11 @@ def _run(args: argparse.Namespace) -> int:
         make_args[key] = v
     if "layers" in accepted:
         make_args["layers"] = scheme.wall_layers()
-    scene = case.make(**make_args)
+    with memory_budget(scheme):  # refuses a scene too large before its particles exist
+        scene = case.make(**make_args)
     tf = args.tf if args.tf is not None else case.DEFAULTS["tf"]
     outdir = args.directory or f"{case.NAME}_output"
+    compare = _reference_available(case, scene, args.quiet)
     sim = Simulation(
         scene,
         scheme,
@@ -208,7 +212,7 @@ def _run(args: argparse.Namespace) -> int:
             f"tf = {tf:g}, output in {outdir}/"
         )
     info = sim.run()
-    errs = case.errors(scene, sim.t) if hasattr(case, "errors") else {}
+    errs = case.errors(scene, sim.t) if compare else {}
     if not args.quiet:
         print(
             f"edacsph: done: {info.steps} steps to t = {info.t:.6g} in {info.wall_time:.2f} s "
@@ -232,6 +236,37 @@ def _run(args: argparse.Namespace) -> int:
     if lost:
         print(f"edacsph: {lost}", file=sys.stderr if args.quiet else sys.stdout)
     return 0
+
+
+def _check_plot_fields(args: argparse.Namespace) -> None:
+    """The figures written at the end of a run colour by p and speed: refuse, before the run,
+    --fields that would leave them without their data."""
+    if not args.plots or not args.fields:
+        return
+    fields = {f.strip() for f in args.fields.split(",")}
+    missing = [f for f in ("p", "u", "v") if f not in fields]
+    if missing:
+        raise ValueError(
+            f"--fields {args.fields}: the figures written at the end of the run need "
+            f"{', '.join(missing)}; add them, or pass --no-plots"
+        )
+
+
+def _reference_available(case: Any, scene: Any, quiet: bool) -> bool:
+    """Whether the case can compare this run with its reference, found before the run (a
+    cavity at a Reynolds number Ghia et al. did not tabulate has none)."""
+    if not hasattr(case, "errors"):
+        return False
+    has = getattr(case, "has_reference", None)
+    re = scene.params.get("Re")
+    if has is not None and re is not None and not has(re):
+        if not quiet:
+            print(
+                f"edacsph: note: case {case.NAME!r} has no reference at Re = {re:g}: the run "
+                "goes ahead without its errors against the reference"
+            )
+        return False
+    return True
 
 
 def flow_lost(case: Any, scheme: str, errs: dict[str, Any]) -> str | None:

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
+
+from . import _memory
 
 __all__ = ["lattice", "wall_layers"]
 
@@ -20,12 +23,15 @@ def lattice(lo: Any, hi: Any, dx: float) -> np.ndarray:
         raise ValueError("lattice: lo and hi must be 2 or 3 coordinates each")
     if not (dx > 0 and np.isfinite(dx)):
         raise ValueError(f"lattice: dx must be a positive number, got {dx!r}")
-    axes = []
+    counts = []
     for a in range(len(lo)):
         n = int(round((hi[a] - lo[a]) / dx))
         if n < 1:
             raise ValueError(f"lattice: the box is thinner than dx along axis {'xyz'[a]}")
-        axes.append(lo[a] + (np.arange(n) + 0.5) * dx)
+        counts.append(n)
+    # refused here, before allocating, when it (or the run it is placed for) cannot fit
+    _memory.reserve(math.prod(counts), len(lo))
+    axes = [lo[a] + (np.arange(n) + 0.5) * dx for a, n in enumerate(counts)]
     grid = np.meshgrid(*axes, indexing="ij")
     return np.stack([g.ravel() for g in grid], axis=1)
 

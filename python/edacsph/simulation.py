@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, _guard
+from . import _core, _guard, _memory
 from . import schemes as _schemes
 from .io.hdf5 import FORMAT_VERSION, snapshot_name, write_snapshot
 from .io.xdmf import write_xdmf
@@ -168,6 +168,8 @@ class Simulation:
         self.rate_bits = int(bits)
         self.params["single_precision_rates"] = self.single_precision_rates
         self.params["rate_bits"] = self.rate_bits
+        n_all = sum(len(pa) for pa in scene.arrays().values())
+        _memory.check_run(n_all, self.scheme, scene.dim)
         self._allocate()
         if self.output_fields is not None:
             known = set().union(*(pa.properties for pa in scene.arrays().values()))

@@ -1,0 +1,113 @@
+"""Memory a run will need, estimated from its particle count and scheme before anything large is
+allocated, against what the machine has: a run too large is refused with both figures instead of
+being killed by the kernel part-way.
+
+Per particle (docs/schemes.md, "Memory"): every property the scheme allocates (8 bytes each), its
+neighbour lists (the full fluid-fluid list holds every neighbour once per row as a 4-byte index,
+and the parallel build keeps its per-block parts, another 4 bytes; 8-byte row offsets), the cell
+list (order, rank, two cell keys and the sorted coordinates), the stages' per-particle work
+arrays and the set-up's temporaries (the one calibrated term). The neighbour count is that of a
+lattice at spacing dx inside the kernel support. A lattice being built also holds its meshgrid
+and the stacked coordinates.
+"""
+
+from __future__ import annotations
+
+import contextvars
+import math
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
+
+GIB = 2.0**30
+#: the estimate times this must fit in the available memory (the interpreter, libraries, output
+#: buffers and the allocator's slack come on top of the particles)
+HEADROOM = 1.25
+_BASE_PROPS = 7  # x, y [, z], u, v [, w], m, rho, p of a 2D scene: 2 dim + 3
+_WORK_ARRAYS = 4  # per-particle work arrays of the rate stages (System::work)
+# float64 temporaries per particle while a scene is set up and checked (a case's exact solution,
+# the set-up checks' masks and copies) and the neighbour build's scratch: the one calibrated
+# term, fitted to the peak resident memory of Taylor-Green runs (benchmarks/memory_estimate.py)
+_SETUP_ARRAYS = 18
+
+_budget: contextvars.ContextVar[dict | None] = contextvars.ContextVar(
+    "edacsph_memory", default=None
+)
+
+
+def available_bytes() -> float:
+    """MemAvailable from /proc/meminfo (free memory the kernel can hand out without swapping);
+    elsewhere the free physical pages; inf when neither is known."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
+    try:
+        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return math.inf
+
+
+def neighbours(scheme: Any, dim: int) -> float:
+    """Lattice points inside the kernel support: pi (s h/dx)^2 in 2D, 4/3 pi (s h/dx)^3 in 3D."""
+    r = scheme.kernel.support_factor * scheme.hdx
+    return math.pi * r * r if dim == 2 else 4.0 / 3.0 * math.pi * r**3
+
+
+def bytes_per_particle(scheme: Any, dim: int) -> float:
+    """Estimated bytes per fluid particle of a run with ``scheme`` (walls cost about as much)."""
+    props = _BASE_PROPS + dim - 2 + len(scheme.fluid_properties(dim))
+    lists = 8.0 * neighbours(scheme, dim) + 8.0
+    cells = 4 + 4 + 8 + 8 + 8 * dim
+    return 8.0 * (props + _WORK_ARRAYS + _SETUP_ARRAYS) + lists + cells
+
+
+def lattice_bytes(dim: int) -> float:
+    """Bytes per point while a lattice is built (meshgrid, raveled and stacked coordinates)."""
+    return 3.0 * 8.0 * dim
+
+
+def _refuse(n: int, need: float, what: str) -> None:
+    have = available_bytes()
+    if need * HEADROOM > have:
+        raise ValueError(
+            f"{what.format(n=f'{n:,}')} would need about {need / GIB:.3g} GiB "
+            f"(x {HEADROOM} headroom), and the machine has {have / GIB:.3g} GiB available "
+            "(MemAvailable); reduce --nx (the particle count grows as nx^dim)"
+        )
+
+
+def check_run(n: int, scheme: Any, dim: int) -> None:
+    """Refuse a run of ``n`` particles that cannot fit in the available memory."""
+    _refuse(n, n * bytes_per_particle(scheme, dim), "a run of {n} particles with " + scheme.name)
+
+
+@contextmanager
+def memory_budget(scheme: Any) -> Iterator[None]:
+    """While active, every lattice or wall layer placed (geometry.lattice, wall_layers) counts
+    its particles and refuses, before allocating them, a scene whose run with ``scheme`` would
+    not fit (the case's make() needs no change: its particle count comes from its own
+    placement calls)."""
+    token = _budget.set(dict(scheme=scheme, n=0))
+    try:
+        yield
+    finally:
+        _budget.reset(token)
+
+
+def reserve(n: int, dim: int) -> None:
+    """Called by the placement helpers before they allocate ``n`` points in ``dim`` dimensions."""
+    b = _budget.get()
+    if b is None:  # no run announced: the lattice itself must fit
+        _refuse(
+            n, n * (lattice_bytes(dim) + 8.0 * (_BASE_PROPS + dim - 2)), "a lattice of {n} points"
+        )
+        return
+    b["n"] += n
+    scheme = b["scheme"]
+    per = bytes_per_particle(scheme, dim) + lattice_bytes(dim)
+    _refuse(b["n"], b["n"] * per, "a run of {n} particles with " + scheme.name)
