@@ -200,8 +200,9 @@ class Simulation:
             # so that the run reaches the same bits as one never interrupted.
             self.t = float(_restart["t"])
             self.step_count = int(_restart["step"])
-        # the state the blow-up bounds are measured from (a restart: the snapshot's)
-        self._reference = _guard.reference(scene, float(self.params["c0"]))
+        # the state the blow-up bounds are measured from: the one the first run() starts from
+        # (a restart: the snapshot's), found by _bounds()
+        self._reference: _guard.Reference | None = None
 
     @classmethod
     def restart(
@@ -464,7 +465,11 @@ class Simulation:
         return [p for p in dict.fromkeys(names) if p in self.scene.fluid]
 
     def _bounds(self) -> _guard.Bounds:
-        """The bounds the state must keep for this run (found once per run: _guard.Bounds)."""
+        """The bounds the state must keep for this run (found once per run: _guard.Bounds),
+        measured from the state at step 0 (set up after construction, if the user did) or, on a
+        restart, from the snapshot's."""
+        if self._reference is None or self.step_count == 0:
+            self._reference = _guard.reference(self.scene, float(self.params["c0"]))
         checked = self._checked_properties()
         return _guard.Bounds(self.scene, float(self.params["c0"]), self._reference, checked)
 

@@ -159,3 +159,14 @@ def test_cli_says_when_the_flow_is_lost(tmp_path, scheme, lost):
         assert "lost its flow: decay = 0." in last and "use --scheme edac-tv" in last, last
     else:
         assert "lost" not in proc.stdout
+
+
+def test_bounds_measured_from_the_state_the_run_starts_from():
+    """Velocities set after the Simulation was built (still before its first step) are the
+    start: the energy limit follows them instead of stopping the run."""
+    scene = tg()
+    sim = edacsph.Simulation(scene, "edac-tv", tf=1e9, max_steps=5)
+    scene.fluid.u *= 1.8
+    scene.fluid.v *= 1.8
+    sim.run()
+    assert sim.step_count == 5
