@@ -470,7 +470,10 @@ class Simulation:
         restart, from the snapshot's."""
         if self._reference is None or self.step_count == 0:
             self._reference = _guard.reference(self.scene, float(self.params["c0"]))
-        checked = self._checked_properties()
+        # with the advection velocity of transport-velocity schemes, which snapshots hold too
+        checked = self._checked_properties() + [
+            p for p in ("uhat", "vhat", "what") if p in self.scene.fluid
+        ]
         return _guard.Bounds(self.scene, float(self.params["c0"]), self._reference, checked)
 
     def _check(self, bounds: _guard.Bounds) -> None:
