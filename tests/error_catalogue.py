@@ -639,12 +639,15 @@ CATALOGUE: list[Entry] = [
         r"Mach = 0.5 > 0.3",
     ),
     E(
-        "run-mach-scene",
+        "run-mach-wall",
         "Simulation",
-        "initial velocities 4x the scene's U (Mach 0.38 at c0 = 10 U)",
-        _sim(lambda: _with(_tg, lambda s: s.fluid.u.__imul__(4.0))),
+        "a wall moving at 4 U (Mach 0.4 at c0 = 10 U)",
+        _sim(
+            lambda: _with(_channel, lambda s: s.wall.u.__setitem__(0, 4.0 * s.params["U"])),
+            scheme="edac",
+        ),
         ValueError,
-        r"too small for the flow speed 3.8\d*: Mach = 0.38",
+        r"too small for the flow speed .*: Mach = 0.4 > 0.3",
     ),
     E(
         "run-empty",

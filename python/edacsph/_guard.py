@@ -20,9 +20,11 @@ within a few steps and never stop a valid run:
   c0^2); the limit is twice that plus the energy of every particle moving at 10^-3 c0 (a floor
   for a scene at rest).
 
-A run is refused before it starts when the Mach number V / c0 is above 0.3: the density then
-varies by about Ma^2 / 2 = 4.5 % or more and the model's incompressibility is lost; a user who
-wants to study that passes ``allow_high_mach=True`` and gets a warning instead.
+A run is refused before it starts when the Mach number U / c0 is above 0.3, U the larger of the
+scene's velocity scale and its fastest wall: the density then varies by about Ma^2 / 2 = 4.5 %
+or more and the model's incompressibility is lost; a user who wants to study that passes
+``allow_high_mach=True`` and gets a warning instead. (The fluid's own initial speeds do not enter:
+a random or noisy velocity field has a fast tail that says nothing of the flow's scale.)
 """
 
 from __future__ import annotations
@@ -54,9 +56,19 @@ def velocity_scale(scene: Any) -> float:
     return v
 
 
+def mach_speed(scene: Any) -> float:
+    """The speed the Mach number is taken at: the scene's U or its fastest wall."""
+    v = float(scene.params["U"])
+    wall = scene.wall
+    if wall is not None and len(wall):
+        speed2 = sum(wall[a] * wall[a] for a in ("u", "v", "w")[: scene.dim])
+        v = max(v, float(np.sqrt(speed2.max())))
+    return v
+
+
 def check_mach(scene: Any, c0: float, allow: bool) -> None:
     """Refuse (or, with ``allow``, warn about) a sound speed too small for the flow."""
-    v = velocity_scale(scene)
+    v = mach_speed(scene)
     mach = v / c0
     if mach <= MAX_MACH:
         return

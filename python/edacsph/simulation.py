@@ -89,7 +89,7 @@ class Simulation:
     output_fields, output_float32, xdmf : what a snapshot holds (``docs/output.md``)
     single_precision_rates, rate_bits : the rates carried between steps are float32 values of
         ``rate_bits`` significant bits (default 16; 24 is plain float32); False keeps float64
-    allow_high_mach : run (with a warning) although the flow's Mach number V/c0 is above 0.3,
+    allow_high_mach : run (with a warning) although the flow's Mach number U/c0 is above 0.3,
         which is otherwise refused (``docs/schemes.md``, "When a run is stopped")
     """
 
