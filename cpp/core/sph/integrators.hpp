@@ -238,8 +238,9 @@ double kinetic_energy(const ParticleArray<D>& pa) {
   const auto n = static_cast<std::int64_t>(pa.size());
   const std::int64_t nb = (n + kBlock - 1) / kBlock;
   const double* m = pa.data("m");
-  std::array<const double*, D> vel{};
-  for (int a = 0; a < D; ++a) vel[a] = pa.data(ParticleArray<D>::velocity_names[a]);
+  const double* u = pa.data("u");
+  const double* v = pa.data("v");
+  const double* w = D == 3 ? pa.data("w") : u;  // read only in 3D
   std::vector<double> part(static_cast<std::size_t>(nb), 0.0);
 #pragma omp parallel for schedule(static) if (n > (std::int64_t{1} << 16))
   for (std::int64_t q = 0; q < nb; ++q) {
@@ -247,8 +248,8 @@ double kinetic_energy(const ParticleArray<D>& pa) {
     double s = 0.0;
 #pragma omp simd reduction(+ : s)
     for (std::int64_t i = b; i < e; ++i) {
-      double u2 = 0.0;
-      for (int a = 0; a < D; ++a) u2 += vel[a][i] * vel[a][i];
+      double u2 = u[i] * u[i] + v[i] * v[i];
+      if constexpr (D == 3) u2 += w[i] * w[i];
       s += m[i] * u2;
     }
     part[static_cast<std::size_t>(q)] = s;
