@@ -136,6 +136,41 @@ def _fluid_in_wall():
     return s
 
 
+def _resized(tmp):
+    scene = _channel()
+    sim = edacsph.Simulation(scene, "edac", tf=0.01)
+    scene.wall.resize(len(scene.wall) - 5)
+    sim.run()
+
+
+def _replaced(tmp):
+    scene = _tg()
+    sim = edacsph.Simulation(scene, "edac-tv", tf=0.01)
+    scene.fluid = _tg().fluid
+    sim.run()
+
+
+def _busy(tmp):
+    import threading
+    import time
+
+    sim = edacsph.Simulation(_tg(nx=30), "edac-tv", tf=1e9, max_steps=300)
+    worker = threading.Thread(target=sim.run)
+    worker.start()
+    try:
+        while sim.step_count == 0 and worker.is_alive():
+            time.sleep(0.001)
+        sim.run()
+    finally:
+        worker.join()
+
+
+def _empty_fluid():
+    s = _tg()
+    s.fluid.resize(0)
+    return s
+
+
 def _unwritable(tmp):
     blocker = tmp / "file"
     blocker.write_text("x")
@@ -762,6 +797,57 @@ CATALOGUE: list[Entry] = [
         "too large for the periodic axis x",
     ),
     E(
+        "run-mach",
+        "Simulation",
+        "a sound speed too small for the flow (Mach 0.5)",
+        _sim(c0=2.0),
+        ValueError,
+        r"Mach = 0.5 > 0.3",
+    ),
+    E(
+        "run-mach-wall",
+        "Simulation",
+        "a wall moving at 4 U (Mach 0.4 at c0 = 10 U)",
+        _sim(
+            lambda: _with(_channel, lambda s: s.wall.u.__setitem__(0, 4.0 * s.params["U"])),
+            scheme="edac",
+        ),
+        ValueError,
+        r"too small for the flow speed .*: Mach = 0.4 > 0.3",
+    ),
+    E(
+        "run-empty",
+        "Simulation",
+        "a fluid array with no particles",
+        _sim(_empty_fluid),
+        ValueError,
+        "has no particles: nothing to run",
+    ),
+    E(
+        "run-resized",
+        "Simulation.run",
+        "a wall array resized after the Simulation was built",
+        _resized,
+        ValueError,
+        "the wall array was resized from",
+    ),
+    E(
+        "run-replaced",
+        "Simulation.run",
+        "the scene's fluid array replaced after the Simulation was built",
+        _replaced,
+        ValueError,
+        "fluid array was replaced",
+    ),
+    E(
+        "run-busy",
+        "Simulation.run",
+        "run() called while the same Simulation runs in another thread",
+        _busy,
+        RuntimeError,
+        "already running in another thread",
+    ),
+    E(
         "run-unwritable",
         "Simulation",
         "an unwritable output directory",
@@ -1144,6 +1230,14 @@ CATALOGUE: list[Entry] = [
         "whole multiples",
     ),
     E(
+        "case-memory",
+        "cases",
+        "a lattice too large for the machine's memory",
+        lambda t: _tg(nx=200_000),
+        ValueError,
+        "a lattice of 40,000,000,000 points would need about",
+    ),
+    E(
         "threads",
         "set_threads",
         "zero threads",
@@ -1201,6 +1295,25 @@ CLI_CATALOGUE = [
     ),
     ("cli-nocommand", [], 2, "argument command"),
     ("cli-unknownflag", ["run", "taylor_green", "--colour", "red"], 2, "unrecognized arguments"),
+    (
+        "cli-memory",
+        ["run", "taylor_green", "--nx", "20000"],
+        2,
+        "a run of 400,000,000 particles with edac-tv would need about",
+    ),
+    (
+        "cli-fields-plots",
+        ["run", "taylor_green", "--nx", "10", "--fields", "p"],
+        2,
+        "the figures written at the end of the run need u, v",
+    ),
+    ("cli-mach", ["run", "taylor_green", "--nx", "10", "--c0", "2"], 2, "Mach = 0.5 > 0.3"),
+    (
+        "cli-blowup-finite",
+        ["run", "taylor_green", "--nx", "20", "--dt", "0.11", "--tf", "100", "--no-plots", "-q"],
+        3,
+        "blow-up at step 2, t = 0.22",
+    ),
     (
         "cli-restart-missing",
         ["run", "taylor_green", "--restart-file", "/nonexistent.h5"],

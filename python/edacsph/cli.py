@@ -98,6 +98,12 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
     )
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     _case_arguments(run)
+    run.add_argument(
+        "--allow-high-mach",
+        dest="allow_high_mach",
+        action="store_true",
+        help="run (with a warning) although the Mach number U/c0 is above 0.3",
+    )
     run.set_defaults(func=_run)
 
     run.add_argument(
@@ -140,9 +146,11 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
 
 def _run(args: argparse.Namespace) -> int:
     from . import cases, schemes
+    from ._memory import memory_budget
     from .simulation import Simulation
 
     case = cases.get(args.case)
+    _check_plot_fields(args)
     if args.restart_file:
         return _restart(args, case)
     scheme_name = args.scheme or case.DEFAULT_SCHEME
@@ -153,9 +161,11 @@ def _run(args: argparse.Namespace) -> int:
     cls = schemes.SCHEMES[scheme_name]
     flags = scheme_flag_options(args, cls)
     scheme = cls(**with_case_options(cases.scheme_options(case, scheme_name), flags, cls))
-    scene = case.make(scheme=scheme, **_case_values(args, case))
+    with memory_budget(scheme):  # refuses a scene too large before its particles exist
+        scene = case.make(scheme=scheme, **_case_values(args, case))
     tf = args.tf if args.tf is not None else case.tf
     outdir = args.directory or f"{case.name}_output"
+    compare = _reference_available(case, scene, args.quiet)
     sim = Simulation(
         scene,
         scheme,
@@ -169,6 +179,7 @@ def _run(args: argparse.Namespace) -> int:
         output_fields=args.fields,
         output_float32=args.float32,
         overwrite=args.overwrite,
+        allow_high_mach=args.allow_high_mach,
     )
     if not args.quiet:
         print(
@@ -177,8 +188,8 @@ def _run(args: argparse.Namespace) -> int:
             f"tf = {tf:g}, output in {outdir}/"
         )
     info = sim.run()
+    errs = case.errors(scene, sim.t) if compare else {}
     if not args.quiet:
-        errs = case.errors(scene, sim.t)
         print(
             f"edacsph: done: {info.steps} steps to t = {info.t:.6g} in {info.wall_time:.2f} s "
             f"({info.particle_steps_per_second / 1e6:.3g} M particle-steps/s), "
@@ -197,7 +208,60 @@ def _run(args: argparse.Namespace) -> int:
         paths = plot_run(outdir)
         if not args.quiet:
             print(f"edacsph: figures: {', '.join(str(p) for p in paths)}")
+    lost = flow_lost(case, scheme.name, errs)
+    if lost:
+        print(f"edacsph: {lost}", file=sys.stderr if args.quiet else sys.stdout)
     return 0
+
+
+def _check_plot_fields(args: argparse.Namespace) -> None:
+    """The figures written at the end of a run colour by p and speed: refuse, before the run,
+    --fields that would leave them without their data."""
+    if not args.plots or not args.fields:
+        return
+    fields = {f.strip() for f in args.fields.split(",")}
+    missing = [f for f in ("p", "u", "v") if f not in fields]
+    if missing:
+        raise ValueError(
+            f"--fields {args.fields}: the figures written at the end of the run need "
+            f"{', '.join(missing)}; add them, or pass --no-plots"
+        )
+
+
+def _reference_available(case: Any, scene: Any, quiet: bool) -> bool:
+    """Whether the case can compare this run with its reference, found before the run (a
+    cavity at a Reynolds number Ghia et al. did not tabulate has none)."""
+    has = getattr(case, "has_reference", None)
+    re = scene.params.get("Re")
+    if has is not None and re is not None and not has(re):
+        if not quiet:
+            print(
+                f"edacsph: note: case {case.name!r} has no reference at Re = {re:g}: the run "
+                "goes ahead without its errors against the reference"
+            )
+        return False
+    return True
+
+
+def flow_lost(case: Any, scheme: str, errs: dict[str, Any]) -> str | None:
+    """A message when the case says the finished run lost its flow (``Case.flow_lost``: the
+    error, the value above which the flow is lost, the scheme that serves the case), else None."""
+    spec = case.flow_lost
+    if not spec or spec[0] not in errs:
+        return None
+    key, limit, serves = spec
+    value = errs[key]
+    if not (isinstance(value, (int, float)) and value > limit):
+        return None
+    advice = (
+        f"use --scheme {serves}, which serves this case"
+        if scheme != serves
+        else "refine --nx or shorten --dt"
+    )
+    return (
+        f"warning: the run finished but lost its flow: {key} = {value:.3g} > {limit:g} with "
+        f"{scheme}; {advice}"
+    )
 
 
 def _plot(args: argparse.Namespace) -> int:

@@ -4,15 +4,18 @@ from __future__ import annotations
 
 import math
 import operator
+import threading
 import time
 import uuid
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from . import _core
+from . import _core, _guard, _memory
 from . import schemes as _schemes
 from .io import validate as _validate
 from .io.hdf5 import RESTARTABLE_FORMATS, snapshot_name, write_snapshot
@@ -78,6 +81,8 @@ class Simulation:
     (``numerics``: h, c0, eta2, nu_edac, ..., and dt). The simulation runs its own copy of the
     scheme, configured for its scene (``Scheme.configured``): a scheme object passed in is left
     as it is and can serve other simulations.
+    allow_high_mach : run (with a warning) although the flow's Mach number U/c0 is above 0.3,
+        which is otherwise refused (``docs/schemes.md``, "When a run is stopped")
     """
 
     def __init__(
@@ -99,6 +104,7 @@ class Simulation:
         single_precision_rates: bool = True,
         rate_bits: int = 16,
         overwrite: bool = False,
+        allow_high_mach: bool = False,
         _restart: dict | None = None,
         **scheme_options: Any,
     ) -> None:
@@ -131,6 +137,10 @@ class Simulation:
         self.xdmf = bool(xdmf)
         self.t = 0.0
         self.step_count = 0
+        if not len(scene.fluid):
+            raise ValueError(
+                f"the scene's fluid array {scene.fluid.name!r} has no particles: nothing to run"
+            )
         template.check_scene(scene)
         self.scheme = template.configured(scene)
         self.dt = self.scheme.stable_dt(scene) if dt is None else float(dt)
@@ -138,6 +148,7 @@ class Simulation:
             raise ValueError(f"dt must be a positive finite number, got {dt!r}")
         self.numerics: dict[str, Any] = dict(self.scheme.p)
         self.numerics["dt"] = self.dt
+        _guard.check_mach(scene, float(self.numerics["c0"]), bool(allow_high_mach))
         # Carried rates rounded to rate_bits significant bits of a float32 (see _round_rates):
         # exact restarts from snapshots of up to 22 bytes a particle less; False keeps them in
         # float64.
@@ -151,6 +162,8 @@ class Simulation:
         self.rate_bits = int(bits)
         self.numerics["single_precision_rates"] = self.single_precision_rates
         self.numerics["rate_bits"] = self.rate_bits
+        n_all = sum(len(pa) for pa in scene.arrays().values())
+        _memory.check_run(n_all, self.scheme, scene.dim)
         self._allocate()
         if self.output_fields is not None:
             known = set().union(*(pa.properties for pa in scene.arrays().values()))
@@ -174,11 +187,14 @@ class Simulation:
         self.overwrite = bool(overwrite)
         self._rundir: RunDir | None = None
         self._index: XdmfIndex | None = None
+        self._lock = threading.Lock()
+        self._layout = self._layout_now()
         if _restart is None:
-            self.scheme.init_state(scene)
-            self.system.update_neighbors(True)
-            self.scheme.evaluate(self.system, self.t)
-            self._round_rates()
+            with self._claim():
+                self.scheme.init_state(scene)
+                self.system.update_neighbors(True)
+                self.scheme.evaluate(self.system, self.t)
+                self._round_rates()
         else:
             # The snapshot holds the rates of the last evaluation: continue with them, unchanged,
             # so that the run reaches the same bits as one never interrupted.
@@ -186,6 +202,9 @@ class Simulation:
             self.step_count = int(_restart["step"])
         if self.output_dir is not None:
             self._prepare_output(resuming=_restart is not None)
+        # the state the blow-up bounds are measured from: the one the first run() starts from
+        # (a restart: the snapshot's), found by _bounds()
+        self._reference: _guard.Reference | None = None
 
     @classmethod
     @_validate.restart_errors
@@ -313,6 +332,67 @@ class Simulation:
                 f"fluid particle {int(i[k])} at {pts[i[k]].round(6).tolist()} is inside the wall "
                 f"(closer than dx/2 to wall particle {int(j[k]) - nf})"
             )
+
+    def _layout_now(self) -> tuple:
+        """What the core system was built for: each array's object, size and properties."""
+        return tuple(
+            (name, pa.core, len(pa), frozenset(pa.properties))
+            for name, pa in (("fluid", self.scene.fluid), ("wall", self.scene.wall))
+            if pa is not None
+        )
+
+    def _check_layout(self) -> None:
+        """Refuse to step arrays that were replaced, resized or lost a property after the
+        Simulation was built: its neighbour lists and cell lists are sized for the old ones."""
+        now = {k[0]: k for k in self._layout_now()}
+        for name, core, n, props in self._layout:
+            cur = now.get(name)
+            if cur is None or cur[1] is not core:
+                raise ValueError(
+                    f"the scene's {name} array was replaced after the Simulation was built; "
+                    "build a new Simulation for the new arrays"
+                )
+            if cur[2] != n:
+                raise ValueError(
+                    f"the {name} array was resized from {n} to {cur[2]} particles after the "
+                    "Simulation was built (its neighbour lists are sized for the old count); "
+                    "build a new Simulation"
+                )
+            lost = sorted(props - cur[3])
+            if lost:
+                raise ValueError(
+                    f"the {name} array lost property {lost[0]!r} after the Simulation was "
+                    "built; build a new Simulation"
+                )
+
+    @contextmanager
+    def _claim(self) -> Iterator[None]:
+        """Step this Simulation and its arrays from one thread at a time: a second caller (this
+        Simulation from another thread, or another Simulation over the same arrays) is refused
+        rather than racing the core on shared lists and buffers."""
+        if not self._lock.acquire(blocking=False):
+            raise RuntimeError(
+                "this Simulation is already running in another thread; a Simulation runs one "
+                "call at a time (use one Simulation, with its own scene, per thread)"
+            )
+        claimed: list[Any] = []
+        try:
+            with _ARRAYS_LOCK:
+                for _, pa in self.scene.arrays().items():
+                    if pa._in_use:
+                        raise RuntimeError(
+                            f"particle array {pa.name!r} is being stepped by another running "
+                            "Simulation; give each Simulation its own scene"
+                        )
+                for pa in self.scene.arrays().values():
+                    pa._in_use = True
+                    claimed.append(pa)
+            yield
+        finally:
+            with _ARRAYS_LOCK:
+                for pa in claimed:
+                    pa._in_use = False
+            self._lock.release()
 
     def _build_system(self) -> Any:
         sc = self.scene
@@ -443,17 +523,27 @@ class Simulation:
         names = self.scheme.evolved() + self.scheme.stored_rates(self.scene.dim)
         return [p for p in dict.fromkeys(names) if p in self.scene.fluid]
 
-    def _check(self, props: list[str]) -> None:
-        """Stop with a message naming step, time and quantity when the state is invalid: a
-        non-finite evolved property or carried rate (the next step would use it, and a snapshot
-        would keep it), or a particle outside the box. ``props``: _checked_properties(), which
-        run() finds once rather than every step."""
-        name, idx = self.system.first_non_finite(False, props)
-        if idx >= 0:
-            raise BlowUpError(
-                f"blow-up at step {self.step_count}, t = {self.t:.6g}: fluid particle {idx} has "
-                f"non-finite {name}"
-            )
+    def _bounds(self) -> _guard.Bounds:
+        """The bounds the state must keep for this run (found once per run: _guard.Bounds),
+        measured from the state at step 0 (set up after construction, if the user did) or, on a
+        restart, from the snapshot's."""
+        if self._reference is None or self.step_count == 0:
+            self._reference = _guard.reference(self.scene, float(self.params["c0"]))
+        # with the advection velocity of transport-velocity schemes, which snapshots hold too
+        checked = self._checked_properties() + [
+            p for p in ("uhat", "vhat", "what") if p in self.scene.fluid
+        ]
+        return _guard.Bounds(self.scene, float(self.params["c0"]), self._reference, checked)
+
+    def _check(self, bounds: _guard.Bounds) -> None:
+        """Stop with a message naming step, time, quantity and particle when the state is
+        invalid: an evolved property or carried rate non-finite or beyond its physical bound
+        (the next step would use it, and a snapshot would keep it), kinetic energy grown with
+        nothing to feed it, or a particle outside the box. ``bounds``: _bounds(), which run()
+        finds once rather than every step."""
+        what = bounds.violation(self.system, self.scene)
+        if what is not None:
+            raise BlowUpError(f"blow-up at step {self.step_count}, t = {self.t:.6g}: {what}")
         sc = self.scene
         for a, ax in enumerate("xyz"[: sc.dim]):
             if sc.periodic[a]:
@@ -473,8 +563,15 @@ class Simulation:
 
         SIGINT or SIGTERM during the run stop it after the current step: a final snapshot is
         written and :class:`Interrupted` is raised. A blow-up raises :class:`BlowUpError` and
-        writes nothing more (the last snapshot on disk is the last good state).
+        writes nothing more (the last snapshot on disk is the last good state). A call while
+        this Simulation (or another over the same arrays) runs in another thread raises
+        RuntimeError; arrays resized or replaced since it was built raise ValueError.
         """
+        with self._claim():
+            self._check_layout()
+            return self._run()
+
+    def _run(self) -> RunInfo:
         n = len(self.scene.fluid)
         if self.step_count == 0:
             self.write()
@@ -482,7 +579,7 @@ class Simulation:
         steps_done = 0
         progress = Progress(self.t, self.tf, n, quiet=self.quiet)
         stop: list[str] = []
-        checked = self._checked_properties()  # fixed for the run: found once
+        bounds = self._bounds()  # fixed for the run: found once
         restore = _install_stop_handlers(stop)
         try:
             while self.t < self.tf * (1 - 1e-12):
@@ -500,7 +597,7 @@ class Simulation:
                 self.step_count += 1
                 steps_done += 1
                 self.t = self.t + dt
-                self._check(checked)
+                self._check(bounds)
                 if self.step_count % self.pfreq == 0:
                     self.write()
                 progress.update(self.t, self.step_count)
@@ -522,6 +619,10 @@ class Simulation:
                 f"stopped by {stop[0]} at step {self.step_count}, t = {self.t:.6g}{where}"
             )
         return self.info
+
+
+# guards the claim of particle arrays by running Simulations (Simulation._claim)
+_ARRAYS_LOCK = threading.Lock()
 
 
 class Interrupted(RuntimeError):

@@ -179,6 +179,9 @@ class Case:
     scheme_defaults: ClassVar[dict[str, dict[str, Any]]] = {}
     tf: ClassVar[float] = 1.0
     reference_note: ClassVar[str] = ""
+    #: (error name, limit, scheme): a finished run whose ``errors()[name]`` exceeds ``limit`` has
+    #: lost its flow, and the CLI says so in its last line, naming the scheme that serves the case
+    flow_lost: ClassVar[tuple[str, float, str] | None] = None
 
     # -- the declaration ------------------------------------------------------------------------
     def parameters(self) -> dict[str, Param]:

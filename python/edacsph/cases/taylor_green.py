@@ -49,6 +49,8 @@ class TaylorGreen(Case):
     default_scheme = "edac-tv"
     tf = 2.0
     reference_note = "exact decaying vortex (decay of max |u|, L1 of |u|, p minus its mean)"
+    # a decay error of 0.5: the vortex's amplitude wrong by half
+    flow_lost = ("decay", 0.5, "edac-tv")
 
     def build(self, p: SimpleNamespace) -> Scene:
         """Particles on a cell-centred lattice of nx^dim, velocity and pressure from the exact
