@@ -190,35 +190,71 @@ def check_restart_case_flags(
     """Case flags given with ``--restart-file`` (``given``: declared case parameters) must make
     the snapshot's scene. ``--dim`` is compared with the snapshot's dimension; for the others,
     what a flag fixes is found by building the scene (for ``scheme``, which sets the wall
-    layers) with it and with another value: each quantity that moves (dx or a scene parameter)
-    must equal the snapshot's (``recorded``: its scene parameters and ``dx``)."""
+    layers) with it and with another value: each quantity that moves (dx, the particle counts
+    or a scene parameter) must equal the snapshot's (``recorded``: its scene parameters, ``dx``
+    and the particle counts ``fluid particles``, ``wall particles``)."""
     if "dim" in given and given["dim"] != dim:
         raise ValueError(
             f"--dim {given['dim']} cannot change on restart: the snapshot is {dim}D "
             "(drop --dim or give the snapshot's value)"
         )
     given = {k: v for k, v in given.items() if k != "dim"}
-    for flag, value in given.items():
-        args = {"dim": dim, **given}
-        a = case.make(scheme=scheme, **args)
-        b = case.make(scheme=scheme, **{**args, flag: _another(value)})
-        moved = {"dx": a.dx} if a.dx != b.dx else {}
-        moved.update({k: v for k, v in a.params.items() if b.params.get(k) != v})
-        # the parameter named like the flag first (--re: Re), for the message
-        for key, v in sorted(moved.items(), key=lambda kv: kv[0].lower() != flag):
-            if recorded.get(key) != v:
-                raise ValueError(
-                    f"--{flag.replace('_', '-')} {value} cannot change on restart: it gives "
-                    f"{key} = {v!r} where the snapshot has {key} = {recorded.get(key)!r} "
-                    f"(drop --{flag.replace('_', '-')} or give the snapshot's value)"
-                )
+    args = {"dim": dim, **given}
+    a = _fixed(case.make(scheme=scheme, **args))
+    decl = case.parameters()
+    moved: dict[str, dict[str, Any]] = {}
+    for flag in given:
+        b = _other_scene(case, scheme, args, flag, decl[flag])
+        if b is not None:  # None: no other valid value, the flag cannot differ from the run's
+            moved[flag] = {k: v for k, v in a.items() if b.get(k) != v}
+    # which flag a mismatch is blamed on: first the parameter named like the flag (--re: Re,
+    # --H: H), then quantities one flag alone fixes (dx: --nx), then the flags with the fewest
+    # quantities that do match the snapshot (a wrong wall count with --nx, --tank and --layers
+    # given is --layers' when --nx gives the snapshot's dx and --tank its tank)
+    owners = {k: sum(k in m for m in moved.values()) for m in moved.values() for k in m}
+    matching = {f: sum(recorded.get(k) == v for k, v in m.items()) for f, m in moved.items()}
+    pairs = [(f, k) for f in moved for k in moved[f]]
+    pairs.sort(key=lambda fk: (fk[1].lower() != fk[0].lower(), owners[fk[1]], matching[fk[0]]))
+    for flag, key in pairs:
+        v = moved[flag][key]
+        if recorded.get(key) != v:
+            f = "--" + flag.replace("_", "-")
+            raise ValueError(
+                f"{f} {given[flag]} cannot change on restart: it gives {key} = {v!r} where the "
+                f"snapshot has {key} = {recorded.get(key)!r} (drop {f} or give the snapshot's "
+                "value)"
+            )
 
 
-def _another(v: Any) -> Any:
-    """A different valid value of a case argument, to see what the argument changes."""
-    if isinstance(v, int):
-        return v + 1
-    return 0.5 * v if v else 0.25
+def _fixed(scene: Any) -> dict[str, Any]:
+    """What a scene built from case flags fixes that a snapshot records: its parameters, dx and
+    the particle counts."""
+    out = dict(scene.params)
+    out["dx"] = scene.dx
+    out["fluid particles"] = len(scene.fluid)
+    out["wall particles"] = 0 if scene.wall is None else len(scene.wall)
+    return out
+
+
+def _other_scene(case: Any, scheme: Any, args: dict[str, Any], flag: str, decl: Any) -> Any:
+    """What the scene fixes with ``flag`` at another value than ``args[flag]``: the first of a
+    few other values that is valid and builds (a dam break's H must stay a whole number of dx,
+    so nx + 1 may not build where 2 nx does); None when none does."""
+    v = args[flag]
+    if isinstance(v, bool):
+        candidates: list[Any] = [not v]
+    elif isinstance(v, int):
+        candidates = [v + 1, 2 * v, v + 2]
+    elif isinstance(v, float):
+        candidates = [2 * v, 0.5 * v, 3 * v] if v else [0.25, 1.0]
+    else:
+        candidates = [c for c in (decl.choices or ()) if c != v]
+    for c in candidates:
+        try:
+            return _fixed(case.make(scheme=scheme, **{**args, flag: decl.check(c)}))
+        except ValueError:
+            continue
+    return None
 
 
 def check_restart_flags(
@@ -241,6 +277,9 @@ def check_restart_flags(
             f"the command line gives {args.dt!r} (drop --dt or give the snapshot's value)"
         )
     if case_args:
+        for name, props in snap["arrays"].items():
+            recorded[f"{name} particles"] = len(next(iter(props.values())))
+        recorded.setdefault("wall particles", 0)
         check_restart_case_flags(case, case_args, cls(**options), recorded, int(snap["dim"]))
 
 

@@ -262,3 +262,35 @@ def test_cli_restart_accepts_the_same_command_and_refuses_changes(tmp_path, caps
         assert rc == cli.EXIT_BAD_INPUT and err.count("\n") == 1, err
         for w in words:
             assert w in err, (w, err)
+
+
+@pytest.mark.parametrize(
+    "case,flags",
+    [
+        # nx + 1 would make H = 0.5 no whole number of dx: the check must find another probe
+        ("hydrostatic_tank", ["--nx", "10"]),
+        ("dam_break", ["--nx", "10", "--H", "0.3", "--tank", "2"]),
+    ],
+)
+def test_cli_restart_accepts_the_same_command_where_h_is_a_multiple_of_dx(
+    tmp_path, capsys, case, flags
+):
+    """Cases whose depth must be a whole number of dx accept their own command on restart, and
+    still refuse a change of nx, of the depth and of the wall layers."""
+    d = tmp_path / "run"
+    tail = ["--max-steps", "4", "--pfreq", "2", "-q", "--no-plots"]
+    assert cli.main(["run", case, *flags, *tail, "-d", str(d)]) == 0
+    snap = str(d / f"{case}_000002.h5")
+    capsys.readouterr()
+    again = ["run", case, *flags, *tail, "-d", str(tmp_path / "again"), "--restart-file", snap]
+    assert cli.main(again) == 0, capsys.readouterr().err
+    for change, words in [
+        (["--nx", "20"], ["--nx 20 cannot change on restart", "dx = 0.05", "dx = 0.1"]),
+        (["--H", "0.4"], ["--H 0.4 cannot change on restart", "H = 0.4 where"]),
+        (["--layers", "5"], ["--layers 5 cannot change on restart", "wall particles"]),
+    ]:
+        rc = cli.main([*again, *change])
+        err = capsys.readouterr().err
+        assert rc == cli.EXIT_BAD_INPUT and err.count("\n") == 1, err
+        for w in words:
+            assert w in err, (w, err)
