@@ -1128,6 +1128,14 @@ CATALOGUE: list[Entry] = [
         "whole multiple",
     ),
     E(
+        "case-tank-shallow",
+        "cases",
+        "a tank two rows deep (nothing below the surface layer to check)",
+        lambda t: cases.get("hydrostatic_tank").make(nx=4),
+        ValueError,
+        "the tank needs at least 3",
+    ),
+    E(
         "geometry-sides-3d",
         "wall_layers",
         "a z side for a 2D box",

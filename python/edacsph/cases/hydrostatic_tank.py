@@ -30,7 +30,7 @@ class HydrostaticTank(Case):
     params = (
         Param("nx", int, 20, "", "particles across the tank width (dx = W/nx)", "[4, inf)"),
         Param("W", float, 1.0, "m", "tank width (x, and z in 3D)", "(0, inf)"),
-        Param("H", float, 0.5, "m", "water depth (a whole number of dx)", "(0, inf)"),
+        Param("H", float, 0.5, "m", "water depth (a whole number of dx, at least 3)", "(0, inf)"),
         Param("g", float, 1.0, "m/s^2", "gravity", "(0, inf)"),
         Param("nu", float, 0.05, "m^2/s", "kinematic viscosity (damps the start-up)", "[0, inf)"),
         Param("rho0", float, 1.0, "kg/m^3", "density", "(0, inf)"),
@@ -54,6 +54,11 @@ class HydrostaticTank(Case):
         dx = W / p.nx
         if abs(round(H / dx) * dx - H) > 1e-9:
             raise ValueError(f"H = {H} must be a whole multiple of dx = W/nx = {dx}")
+        if round(H / dx) < 3:  # errors() compares the pressure below the surface layer
+            raise ValueError(
+                f"H = {H} is {round(H / dx)} rows of dx = W/nx = {dx}: the tank needs at least 3 "
+                "(the pressure is compared below the surface layer, y < H - 2 dx)"
+            )
         t = layers * dx
         if dim == 2:
             f = lattice([0, 0], [W, H], dx)
