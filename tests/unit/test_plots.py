@@ -8,7 +8,7 @@ import pytest
 import edacsph
 from edacsph import cases, cli
 from edacsph.analysis.interpolate import vorticity
-from edacsph.analysis.plots import animate_run, plot_run
+from edacsph.analysis.plots import animate_run, field_values, plot_run
 from edacsph.io import list_snapshots, read_snapshot
 
 RUNS = [
@@ -95,3 +95,16 @@ def test_plot_and_animate_skip_files_that_are_not_snapshots(tmp_path, capsys):
     assert cli.main(["plot", str(tmp_path)]) == 0
     assert cli.main(["animate", str(tmp_path), "-o", str(tmp_path / "m.gif")]) == 0
     assert (tmp_path / "m.gif").stat().st_size > 1000
+
+
+def test_speed_of_a_3d_snapshot_includes_w():
+    """'speed' is |u| over every velocity component of the snapshot's dimension; a 3D snapshot
+    without w (written with --fields u,v) is refused rather than coloured by |(u, v)|."""
+    u, v, w = np.array([3.0, 0.0]), np.array([4.0, 0.0]), np.array([12.0, 2.0])
+    snap = dict(dim=3, arrays={"fluid": dict(u=u, v=v, w=w)})
+    np.testing.assert_allclose(field_values(snap, "speed"), [13.0, 2.0], rtol=1e-15)
+    snap2 = dict(dim=2, arrays={"fluid": dict(u=u, v=v)})
+    np.testing.assert_allclose(field_values(snap2, "speed"), [5.0, 0.0], rtol=1e-15)
+    del snap["arrays"]["fluid"]["w"]
+    with pytest.raises(ValueError, match=r"holds no velocity \(u, v, w\)"):
+        field_values(snap, "speed")

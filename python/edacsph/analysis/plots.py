@@ -32,9 +32,12 @@ def field_values(snap: dict[str, Any], quantity: str) -> np.ndarray:
     """``p`` (pressure), ``speed``, ``vorticity`` (SPH estimate) or any stored property."""
     f = snap["arrays"]["fluid"]
     if quantity == "speed":
-        if "u" not in f or "v" not in f:
-            raise ValueError("quantity 'speed': the snapshot holds no velocity (u, v)")
-        return np.hypot(f["u"], f["v"])
+        comps = ("u", "v", "w")[: int(snap.get("dim", 2))]
+        if any(c not in f for c in comps):
+            raise ValueError(
+                f"quantity 'speed': the snapshot holds no velocity ({', '.join(comps)})"
+            )
+        return np.sqrt(sum(np.asarray(f[c], dtype=float) ** 2 for c in comps))
     if quantity == "vorticity":
         from .interpolate import vorticity
 
