@@ -1,16 +1,6 @@
 """Three dimensions end to end: placement, the kernel of the scene's dimension, every scheme on a
-3D periodic box, and the 3D forms of the cases against their exact solutions and their 2D runs.
-
-Measured (one thread, quintic h = dx):
-
-    taylor_green nx = 12, t = 0.2   decay    l1_speed  p_l1    max|w|/U
-      edac-tv 2D                   0.0748   0.0759    1.018
-      edac-tv 3D                   0.0699   0.0789    0.973   1.9e-4 (grows from round-off)
-      edac    2D                   0.141    0.466     3.15
-      edac    3D                   0.181    0.455     3.60    2e-15
-    poiseuille nx = 10, t = 2 / 30: 3D max |u - u_e|/U within 0.97 / 0.91 of 2D, |w| ~ 1e-19
-    couette    nx = 10, t = 2 / 30: 3D within 0.96 / 0.93 of 2D
-    hydrostatic_tank nx = 10, t = 1: p error 0.035 rho g H (2D: 0.031), speed 1.5e-3 sqrt(2gH)
+3D periodic box, and the 3D forms of the cases against their exact solutions and their 2D runs
+(each 3D form is held to its 2D run's errors at the same nx and time, within a stated factor).
 """
 
 from __future__ import annotations
@@ -201,7 +191,7 @@ def test_edac_tv_3d_total_force_is_its_average_pressure_term():
 def test_taylor_green_3d_within_2d_error_bounds(scheme, factor):
     """The vortex extruded along a periodic z: decay, L1 of |u| and the pressure error within
     ``factor`` of the 2D run's at the same nx and time; w stays ~ 0 (EDAC: round-off; EDAC-TV:
-    its transport velocity lets a round-off seed grow, max |w| 1.9e-4 U at t = 0.2)."""
+    its transport velocity lets a round-off seed grow, below 1e-3 U by t = 0.2)."""
     tg = cases.get("taylor_green")
     errs = {}
     for dim in (2, 3):
