@@ -203,7 +203,7 @@ def _run(args: argparse.Namespace) -> int:
 def _plot(args: argparse.Namespace) -> int:
     from .analysis.plots import plot_run
 
-    qs = tuple(args.quantities) if args.quantities else ("p", "speed")
+    qs = tuple(args.quantities) if args.quantities else None  # p and speed, where written
     for p in plot_run(args.directory, qs):
         print(p)
     return 0

@@ -108,3 +108,28 @@ def test_speed_of_a_3d_snapshot_includes_w():
     del snap["arrays"]["fluid"]["w"]
     with pytest.raises(ValueError, match=r"holds no velocity \(u, v, w\)"):
         field_values(snap, "speed")
+
+
+@pytest.mark.parametrize(
+    "case,fields,figures",
+    [
+        ("taylor_green", "u,v", {"speed", "comparison"}),
+        ("taylor_green", "p", {"p"}),
+        ("dam_break", "u,v", {"speed", "comparison"}),
+    ],
+)
+def test_runs_with_selected_fields_get_the_figures_they_can(
+    tmp_path, capsys, case, fields, figures
+):
+    """A run written with --fields ends with the figures its snapshots allow (exit 0), and
+    'edacsph plot' of a quantity or figure they lack is one line, exit 2, never a traceback."""
+    argv = ["run", case, "--nx", "10", "--max-steps", "2", "--fields", fields, "-q"]
+    assert cli.main([*argv, "-d", str(tmp_path)]) == 0, capsys.readouterr().err
+    made = {p.stem.removeprefix(f"{case}_") for p in tmp_path.glob("*.png")}
+    assert made == figures
+    capsys.readouterr()
+    for q in ("vorticity", "p" if "p" not in fields else "speed"):
+        assert cli.main(["plot", str(tmp_path), "--quantity", q]) == cli.EXIT_BAD_INPUT
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1, err
+        assert "holds no" in err or "unknown quantity" in err, err

@@ -165,6 +165,11 @@ def vorticity(snap: Mapping[str, Any]) -> np.ndarray:
     if snap.get("dim", 2) != 2:
         raise ValueError("vorticity: 2D snapshots only")
     f = snap["arrays"]["fluid"]
+    missing = [p for p in ("u", "v", "m", "rho") if p not in f]
+    if missing:
+        raise ValueError(
+            f"vorticity: the snapshot holds no {', '.join(missing)} (needs u, v, m, rho)"
+        )
     P = snapshot_params(snap)
     k = Kernel(P.get("kernel", "quintic"), 2)
     h = float(P["h"])

@@ -77,13 +77,16 @@ def _series(files: list[Path]) -> list[dict[str, Any]]:
 
 
 def case_comparison(run_dir: str | os.PathLike, out: str | os.PathLike) -> Path | None:
-    """The case's comparison with its reference, or None for a case without one."""
+    """The case's comparison with its reference, or None for a case without one and for
+    snapshots without the fluid fields it needs (written with ``--fields``)."""
     files = list_snapshots(run_dir, only_snapshots=True)
     if not files:
         raise ValueError(f"{run_dir}: no snapshots found")
-    case = read_snapshot(files[-1])["case"]
-    fn = _COMPARISONS.get(case)
-    return fn(files, Path(out)) if fn else None
+    last = read_snapshot(files[-1])
+    fn = _COMPARISONS.get(last["case"])
+    if fn is None or any(p not in last["arrays"]["fluid"] for p in _NEEDS[last["case"]]):
+        return None
+    return fn(files, Path(out))
 
 
 def _taylor_green(files: list[Path], out: Path) -> Path:
@@ -175,20 +178,33 @@ _COMPARISONS = {
     "cavity": _cavity,
     "dam_break": _dam_break,
 }
+#: the fluid fields each comparison reads besides the positions
+_NEEDS = {
+    "taylor_green": ("u", "v"),
+    "poiseuille": ("u",),
+    "couette": ("u",),
+    "cavity": ("u", "v"),
+    "dam_break": (),
+}
 
 
-def plot_run(
-    run_dir: str | os.PathLike, quantities: tuple[str, ...] = ("p", "speed")
-) -> list[Path]:
+def plot_run(run_dir: str | os.PathLike, quantities: tuple[str, ...] | None = None) -> list[Path]:
     """All figures of a run directory, written into it: the last snapshot coloured by each
-    quantity, the dam break also near t = 0.6, and the case's comparison. Returns the paths."""
+    quantity, the dam break also near t = 0.6, and the case's comparison. Returns the paths.
+
+    ``quantities`` default: ``p`` and ``speed``, those of them the snapshots hold (a run
+    written with ``--fields`` may lack them); a quantity asked for must be there."""
     d = Path(run_dir)
     files = list_snapshots(d, only_snapshots=True)
     if not files:
         raise ValueError(f"{d}: no snapshots found")
     last = read_snapshot(files[-1])
+    if quantities is None:
+        fluid = last["arrays"]["fluid"]
+        speed = all(c in fluid for c in ("u", "v", "w")[: int(last["dim"])])
+        quantities = tuple(q for q, ok in (("p", "p" in fluid), ("speed", speed)) if ok)
     written = [plot_field(last, d / f"{last['case']}_{q}.png", q) for q in quantities]
-    if last["case"] == "dam_break":
+    if last["case"] == "dam_break" and "p" in last["arrays"]["fluid"]:
         times = [read_snapshot(p)["t"] for p in files]
         k = int(np.argmin(np.abs(np.array(times) - 0.6)))
         written.append(plot_field(files[k], d / "dam_break_p_t0.6.png", "p"))
