@@ -1214,6 +1214,14 @@ CATALOGUE: list[Entry] = [
         "whole multiple",
     ),
     E(
+        "case-tank-shallow",
+        "cases",
+        "a tank two rows deep (nothing below the surface layer to check)",
+        lambda t: cases.get("hydrostatic_tank").make(nx=4),
+        ValueError,
+        "the tank needs at least 3",
+    ),
+    E(
         "geometry-sides-3d",
         "wall_layers",
         "a z side for a 2D box",
@@ -1300,12 +1308,6 @@ CLI_CATALOGUE = [
         ["run", "taylor_green", "--nx", "20000"],
         2,
         "a run of 400,000,000 particles with edac-tv would need about",
-    ),
-    (
-        "cli-fields-plots",
-        ["run", "taylor_green", "--nx", "10", "--fields", "p"],
-        2,
-        "the figures written at the end of the run need u, v",
     ),
     ("cli-mach", ["run", "taylor_green", "--nx", "10", "--c0", "2"], 2, "Mach = 0.5 > 0.3"),
     (

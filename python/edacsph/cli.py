@@ -150,7 +150,6 @@ def _run(args: argparse.Namespace) -> int:
     from .simulation import Simulation
 
     case = cases.get(args.case)
-    _check_plot_fields(args)
     if args.restart_file:
         return _restart(args, case)
     scheme_name = args.scheme or case.DEFAULT_SCHEME
@@ -214,20 +213,6 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_plot_fields(args: argparse.Namespace) -> None:
-    """The figures written at the end of a run colour by p and speed: refuse, before the run,
-    --fields that would leave them without their data."""
-    if not args.plots or not args.fields:
-        return
-    fields = {f.strip() for f in args.fields.split(",")}
-    missing = [f for f in ("p", "u", "v") if f not in fields]
-    if missing:
-        raise ValueError(
-            f"--fields {args.fields}: the figures written at the end of the run need "
-            f"{', '.join(missing)}; add them, or pass --no-plots"
-        )
-
-
 def _reference_available(case: Any, scene: Any, quiet: bool) -> bool:
     """Whether the case can compare this run with its reference, found before the run (a
     cavity at a Reynolds number Ghia et al. did not tabulate has none)."""
@@ -267,7 +252,7 @@ def flow_lost(case: Any, scheme: str, errs: dict[str, Any]) -> str | None:
 def _plot(args: argparse.Namespace) -> int:
     from .analysis.plots import plot_run
 
-    qs = tuple(args.quantities) if args.quantities else ("p", "speed")
+    qs = tuple(args.quantities) if args.quantities else None  # p and speed, where written
     for p in plot_run(args.directory, qs):
         print(p)
     return 0

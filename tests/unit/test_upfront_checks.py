@@ -86,27 +86,3 @@ def test_cavity_without_reference_is_told_before_the_run(tmp_path):
     note = next(i for i, line in enumerate(lines) if "no reference at Re = 150" in line)
     done = next(i for i, line in enumerate(lines) if "done:" in line)
     assert note < done
-
-
-def test_fields_without_what_the_figures_need_refused_before_the_run(tmp_path):
-    """--fields p used to run to the end, then fail with a KeyError traceback in the figures."""
-    out = tmp_path / "o"
-    proc = _cli("run", "taylor_green", "--nx", "10", "--fields", "p", "-d", str(out), cwd=tmp_path)
-    assert proc.returncode == 2
-    assert "the figures written at the end of the run need u, v" in proc.stderr
-    assert "Traceback" not in proc.stderr and not out.exists()
-    ok = _cli(
-        "run",
-        "taylor_green",
-        "--nx",
-        "10",
-        "--tf",
-        "0.01",
-        "--fields",
-        "p",
-        "--no-plots",
-        "-d",
-        str(out),
-        cwd=tmp_path,
-    )
-    assert ok.returncode == 0, ok.stderr
