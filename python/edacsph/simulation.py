@@ -66,6 +66,9 @@ class Simulation:
     output_fields, output_float32, xdmf : what a snapshot holds (``docs/output.md``)
     single_precision_rates, rate_bits : the rates carried between steps are float32 values of
         ``rate_bits`` significant bits (default 16; 24 is plain float32); False keeps float64
+    probes : a :class:`~edacsph.probes.Probes`: fields sampled at points every k steps
+        (``probes.csv`` in the output directory)
+    writers : further writers called on their triggers (:mod:`edacsph.writers`)
     **scheme_options : the scheme's options, when ``scheme`` is a name
 
     Three sets of parameters are kept apart: ``scene.params`` (the physics, never changed by a
@@ -93,6 +96,8 @@ class Simulation:
         xdmf: bool = True,
         single_precision_rates: bool = True,
         rate_bits: int = 16,
+        probes: Any = None,
+        writers: Any = (),
         _restart: dict | None = None,
         **scheme_options: Any,
     ) -> None:
@@ -172,6 +177,7 @@ class Simulation:
             # so that the run reaches the same bits as one never interrupted.
             self.t = float(_restart["t"])
             self.step_count = int(_restart["step"])
+        self._attach_writers(probes, writers)
 
     @classmethod
     def restart(
@@ -330,6 +336,19 @@ class Simulation:
         except OSError as exc:
             raise ValueError(f"output directory {d} is not writable: {exc}") from None
 
+    def _attach_writers(self, probes: Any, writers: Any) -> None:
+        from .writers import check_writers
+
+        self.probes = probes
+        self.writers = check_writers(([] if probes is None else [probes]) + check_writers(writers))
+        for w in self.writers:
+            w.attach(self)
+
+    def _call_writers(self) -> None:
+        for w in self.writers:
+            if self.step_count % w.every == 0:
+                w.sample(self)
+
     # -- parameters ----------------------------------------------------------------------------
     @property
     def params(self) -> dict[str, Any]:
@@ -452,6 +471,7 @@ class Simulation:
                 steps_done += 1
                 self.t = self.t + dt
                 self._check(checked)
+                self._call_writers()
                 if self.step_count % self.pfreq == 0:
                     self.write()
                 progress.update(self.t, self.step_count)
@@ -460,6 +480,8 @@ class Simulation:
         finally:
             restore()
             progress.close()
+            for w in self.writers:
+                w.flush(self)
             self.info.wall_time += time.perf_counter() - t_start
             self.info.steps = self.step_count
             self.info.t = self.t
