@@ -16,7 +16,8 @@ def test_declaration_is_complete_and_builds(name):
     assert c.default_scheme in schemes.names() and c.tf > 0
     assert set(c.scheme_defaults) <= set(schemes.names())
     decl = c.parameters()
-    assert "nx" in decl and decl["dim"].default == 2 and decl["dim"].choices == c.dims
+    # 2D is the default wherever a case has it; 3D-only cases (duct, dam_break_3d) default to 3
+    assert "nx" in decl and decl["dim"].default == min(c.dims) and decl["dim"].choices == c.dims
     assert ("layers" in decl) == c.walls
     for p in decl.values():
         assert p.doc, p.name

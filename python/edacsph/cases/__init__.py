@@ -5,12 +5,28 @@ its default scheme, per-scheme default options and default end time."""
 
 from __future__ import annotations
 
-from . import cavity, couette, dam_break, hydrostatic_tank, poiseuille, taylor_green
+from . import (
+    cavity,
+    couette,
+    dam_break,
+    duct,
+    hydrostatic_tank,
+    poiseuille,
+    taylor_green,
+)
 from .base import Case, Param
 
 CASES: dict[str, Case] = {
     m.CASE.name: m.CASE
-    for m in (taylor_green, poiseuille, couette, cavity, dam_break, hydrostatic_tank)
+    for m in (
+        taylor_green,
+        poiseuille,
+        couette,
+        duct,
+        cavity,
+        dam_break,
+        hydrostatic_tank,
+    )
 }
 
 

@@ -179,6 +179,8 @@ class Case:
     scheme_defaults: ClassVar[dict[str, dict[str, Any]]] = {}
     tf: ClassVar[float] = 1.0
     reference_note: ClassVar[str] = ""
+    #: steps between probe samples of the case's own probes (``--probe-every`` overrides)
+    probe_every: ClassVar[int] = 10
 
     # -- the declaration ------------------------------------------------------------------------
     def parameters(self) -> dict[str, Param]:
@@ -189,7 +191,7 @@ class Case:
             "dim",
             int,
             self.dims[0],
-            doc="spatial dimension" + (" (2D only)" if len(self.dims) == 1 else ""),
+            doc="spatial dimension" + (f" ({self.dims[0]}D only)" if len(self.dims) == 1 else ""),
             choices=tuple(self.dims),
         )
         if self.walls:
@@ -261,6 +263,11 @@ class Case:
             name = self.default_scheme if scheme is None else scheme
             scheme = schemes.get(name, **self.scheme_options(name))
         return int(scheme.wall_layers(dim))
+
+    def probes(self, params: dict[str, Any]) -> dict[str, tuple[float, ...]]:
+        """Points (name -> position) that a command-line run samples into ``probes.csv``, for a
+        scene with these ``params`` (``scene.params``); none unless the case declares some."""
+        return {}
 
     # -- implemented by each case --------------------------------------------------------------
     def build(self, p: SimpleNamespace) -> Scene:
