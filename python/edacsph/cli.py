@@ -92,6 +92,7 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
         help="continue from this snapshot (same case; scheme and settings from it)",
     )
     run.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    _probe_arguments(run)
     _case_arguments(run)
     run.set_defaults(func=_run)
 
@@ -163,6 +164,7 @@ def _run(args: argparse.Namespace) -> int:
         quiet=args.quiet,
         output_fields=args.fields,
         output_float32=args.float32,
+        probes=_probes(args, case, scene.params),
     )
     if not args.quiet:
         print(
@@ -236,6 +238,7 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         quiet=args.quiet,
         output_fields=args.fields,
         output_float32=args.float32,
+        probes=_probes(args, case, snap["params"]),
     )
     info = sim.run()
     if not args.quiet:
@@ -261,6 +264,55 @@ def _cases(args: argparse.Namespace) -> int:
         for p in c.parameters().values():
             print(f"    {p.describe()}")
     return 0
+
+
+# -- probes -------------------------------------------------------------------------------------
+def _probe_arguments(run: argparse.ArgumentParser) -> None:
+    group = run.add_argument_group(
+        "probes", "fields sampled at points into probes.csv (a case may declare its own)"
+    )
+    group.add_argument(
+        "--probe",
+        action="append",
+        dest="probe",
+        metavar="NAME=X,Y[,Z]",
+        help="a probe point (repeatable; a case's probe of the same name is replaced)",
+    )
+    group.add_argument(
+        "--probe-every",
+        dest="probe_every",
+        type=_positive_int,
+        help="sample the probes every K steps (default: the case's, else 10)",
+    )
+    group.add_argument(
+        "--probe-fields",
+        dest="probe_fields",
+        help="comma-separated fluid properties to sample (default p)",
+    )
+
+
+def _probes(args: argparse.Namespace, case: Any, params: dict[str, Any]) -> Any:
+    """The probes of a run: the case's own (``Case.probes``) and ``--probe`` points, or None."""
+    from .probes import Probes
+
+    points: dict[str, Any] = dict(case.probes(params))
+    for text in args.probe or ():
+        name, sep, coords = text.partition("=")
+        try:
+            xyz = tuple(float(v) for v in coords.split(","))
+        except ValueError:
+            xyz = ()
+        if not sep or not name.strip() or len(xyz) not in (2, 3):
+            raise ValueError(f"--probe {text!r}: expected NAME=X,Y or NAME=X,Y,Z")
+        points[name.strip()] = xyz
+    if not points:
+        if args.probe_every is not None or args.probe_fields is not None:
+            raise ValueError(
+                f"case {case.name!r} declares no probes: give them with --probe NAME=X,Y[,Z]"
+            )
+        return None
+    every = args.probe_every if args.probe_every is not None else case.probe_every
+    return Probes(points, every=every, fields=args.probe_fields or ("p",))
 
 
 # -- case flags: built from the cases' declared parameters ------------------------------------

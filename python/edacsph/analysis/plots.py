@@ -32,7 +32,7 @@ def field_values(snap: dict[str, Any], quantity: str) -> np.ndarray:
     """``p`` (pressure), ``speed``, ``vorticity`` (SPH estimate) or any stored property."""
     f = snap["arrays"]["fluid"]
     if quantity == "speed":
-        return np.hypot(f["u"], f["v"])
+        return np.sqrt(sum(np.asarray(f[c]) ** 2 for c in ("u", "v", "w") if c in f))
     if quantity == "vorticity":
         from .interpolate import vorticity
 
@@ -163,7 +163,14 @@ def _dam_break(files: list[Path], out: Path) -> Path:
     return out
 
 
+def _duct(files: list[Path], out: Path) -> Path:
+    from .plots3d import duct_comparison
+
+    return duct_comparison(files, out)
+
+
 _COMPARISONS = {
+    "duct": _duct,
     "taylor_green": _taylor_green,
     "poiseuille": _channel,
     "couette": _channel,
@@ -176,13 +183,14 @@ def plot_run(
     run_dir: str | os.PathLike, quantities: tuple[str, ...] = ("p", "speed")
 ) -> list[Path]:
     """All figures of a run directory, written into it: the last snapshot coloured by each
-    quantity, the dam break also near t = 0.6, and the case's comparison. Returns the paths."""
+    quantity (3D: a slice through the mid-plane), the dam break also near t = 0.6, the probes
+    (when the run wrote probes.csv) and the case's comparison. Returns the paths."""
     d = Path(run_dir)
     files = list_snapshots(d)
     if not files:
         raise ValueError(f"{d}: no snapshots found")
     last = read_snapshot(files[-1])
-    written = [plot_field(last, d / f"{last['case']}_{q}.png", q) for q in quantities]
+    written = _fields_and_probes(d, last, quantities)
     if last["case"] == "dam_break":
         times = [read_snapshot(p)["t"] for p in files]
         k = int(np.argmin(np.abs(np.array(times) - 0.6)))
@@ -190,6 +198,16 @@ def plot_run(
     comp = case_comparison(d, d / f"{last['case']}_comparison.png")
     if comp is not None:
         written.append(comp)
+    return written
+
+
+def _fields_and_probes(d: Path, last: dict[str, Any], quantities: tuple[str, ...]) -> list[Path]:
+    from .plots3d import plot_probes, plot_slice
+
+    draw = plot_slice if int(last.get("dim", 2)) == 3 else plot_field
+    written = [draw(last, d / f"{last['case']}_{q}.png", q) for q in quantities]
+    if (d / "probes.csv").exists():
+        written.append(plot_probes(d, d / f"{last['case']}_probes.png"))
     return written
 
 

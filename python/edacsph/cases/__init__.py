@@ -9,6 +9,7 @@ from . import (
     cavity,
     couette,
     dam_break,
+    dam_break_3d,
     duct,
     hydrostatic_tank,
     poiseuille,
@@ -25,6 +26,7 @@ CASES: dict[str, Case] = {
         duct,
         cavity,
         dam_break,
+        dam_break_3d,
         hydrostatic_tank,
     )
 }
