@@ -127,6 +127,9 @@ void gather_candidates(const CellList<D>& cells, const Stencil& st, Candidates& 
     c.r2.resize(c.cap);
     c.kept_r2.resize(c.cap);
   }
+  // The buffer is per thread and shared by 2D and 3D searches: a 2D search may have grown cap with
+  // room for 2 rows only.
+  if (c.x.size() < D * c.cap) c.x.resize(D * c.cap);
   const auto& order = cells.order();
   std::size_t o = 0;
   for (int s = 0; s < st.n; ++s) {
