@@ -53,6 +53,27 @@ def _scene(**over):
     return Scene(**args)
 
 
+def _scene3(**over):
+    args = dict(
+        case="custom",
+        dim=3,
+        lo=[0, 0, 0],
+        hi=[1, 1, 1],
+        periodic=[True, True, True],
+        dx=0.1,
+        fluid=ParticleArray("fluid", dim=3, x=[0.5], y=[0.5], z=[0.5], m=1.0, rho=1.0),
+        params=dict(rho0=1.0, nu=0.01, U=1.0),
+    )
+    args.update(over)
+    return Scene(**args)
+
+
+def _probes(points, **kw):
+    from edacsph.probes import Probes
+
+    return Probes(points, **kw)
+
+
 def _with(scene_fn, mutate):
     s = scene_fn()
     mutate(s)
@@ -477,6 +498,124 @@ CATALOGUE: list[Entry] = [
         ValueError,
         "is 3D in a 2D scene",
     ),
+    E(
+        "scene-box-3d",
+        "Scene",
+        "a 3D scene with a 2D box",
+        lambda t: _scene3(lo=[0, 0], hi=[1, 1]),
+        ValueError,
+        r"scene box: lo must have 3 entries, got shape \(2,\)",
+    ),
+    E(
+        "scene-box-3d-z",
+        "Scene",
+        "a 3D box with lo >= hi along z",
+        lambda t: _scene3(lo=[0, 0, 1], hi=[1, 1, 1]),
+        ValueError,
+        "lo must be less than hi along axis z",
+    ),
+    E(
+        "scene-periodic-3d",
+        "Scene",
+        "two periodic flags in 3D",
+        lambda t: _scene3(periodic=[True, True]),
+        ValueError,
+        r"periodic: expected 3 entries \(one per axis\), got 2",
+    ),
+    E(
+        "scene-periodic-3d-type",
+        "Scene",
+        "a periodic flag that is not a bool",
+        lambda t: _scene3(periodic=[True, True, 1]),
+        ValueError,
+        r"periodic\[2\] \(axis z\): expected a bool",
+    ),
+    E(
+        "scene-g-3d",
+        "Scene",
+        "g with 2 components in 3D",
+        lambda t: _scene3(params=dict(rho0=1.0, nu=0.0, U=1.0, g=[0, -1])),
+        ValueError,
+        "g must be a finite vector of 3",
+    ),
+    E(
+        "run-periodic-3d-short",
+        "Simulation",
+        "a periodic z too short for the kernel",
+        lambda t: edacsph.Simulation(_tg(nx=4, dim=3), "edac", tf=0.1, hdx=1.3),
+        ValueError,
+        "too large for the periodic axis",
+    ),
+    E(
+        "run-outside-3d",
+        "Simulation",
+        "a 3D particle outside the box along z",
+        lambda t: edacsph.Simulation(
+            _scene3(
+                fluid=ParticleArray("fluid", dim=3, x=[0.5], y=[0.5], z=[1.5], m=1, rho=1),
+                periodic=[True, True, False],
+            ),
+            "edac",
+            tf=0.1,
+        ),
+        ValueError,
+        "outside the domain along z",
+    ),
+    # --- probes -----------------------------------------------------------------------------
+    E(
+        "probe-outside",
+        "Probes",
+        "a probe outside a 3D box",
+        lambda t: edacsph.Simulation(
+            _tg(nx=8, dim=3), "edac", tf=0.1, probes=_probes({"A": (0.5, 0.5, 2.0)})
+        ),
+        ValueError,
+        "probe A: z = 2 is outside the domain",
+    ),
+    E(
+        "probe-dim",
+        "Probes",
+        "a 2D probe in a 3D scene",
+        lambda t: edacsph.Simulation(
+            _tg(nx=8, dim=3), "edac", tf=0.1, probes=_probes({"A": (0.5, 0.5)})
+        ),
+        ValueError,
+        "probe A: 2 coordinates in a 3D scene",
+    ),
+    E(
+        "probe-field",
+        "Probes",
+        "a field the fluid does not have",
+        lambda t: edacsph.Simulation(
+            _tg(nx=8), "edac", tf=0.1, probes=_probes({"A": (0.5, 0.5)}, fields="q")
+        ),
+        ValueError,
+        "the fluid has no property 'q'",
+    ),
+    E(
+        "probe-position",
+        "Probes",
+        "a probe with one coordinate",
+        lambda t: _probes({"A": (0.5,)}),
+        ValueError,
+        "probe A: position must be 2 or 3 finite numbers",
+    ),
+    E(
+        "probe-every",
+        "Probes",
+        "every = 0",
+        lambda t: _probes({"A": (0.5, 0.5)}, every=0),
+        ValueError,
+        "every must be a positive integer",
+    ),
+    E(
+        "case-duct-2d",
+        "cases",
+        "a 2D duct (the case is 3D only)",
+        lambda t: cases.get("duct").make(nx=8, dim=2),
+        ValueError,
+        "case 'duct' is 3D only",
+    ),
     # --- runs -------------------------------------------------------------------------------
     E("run-tf", "Simulation", "negative final time", _sim(tf=-1.0), ValueError, "tf must be"),
     E("run-dt0", "Simulation", "dt = 0", _sim(dt=0.0), ValueError, "dt must be a positive"),
@@ -813,6 +952,20 @@ CLI_CATALOGUE = [
     ("cli-layers", ["run", "taylor_green", "--layers", "3"], 2, "has no option --layers"),
     ("cli-dim4", ["run", "taylor_green", "--dim", "4"], 2, "dim must be one of 2, 3"),
     ("cli-dim3-2d-only", ["run", "cavity", "--dim", "3"], 2, "case 'cavity' is 2D only"),
+    ("cli-dim2-3d-only", ["run", "duct", "--dim", "2"], 2, "case 'duct' is 3D only"),
+    (
+        "cli-probe-syntax",
+        ["run", "duct", "--probe", "A:1,2,3"],
+        2,
+        "expected NAME=X,Y or NAME=X,Y,Z",
+    ),
+    ("cli-probe-none", ["run", "duct", "--probe-every", "5"], 2, "declares no probes"),
+    (
+        "cli-probe-outside",
+        ["run", "dam_break_3d", "--nx", "6", "--probe", "A=9,0,0.1"],
+        2,
+        "probe A: x = 9 is outside the domain",
+    ),
     (
         "cli-av-alpha",
         ["run", "taylor_green", "--scheme", "tvf", "--av-alpha", "0.1"],

@@ -104,7 +104,7 @@ class Probes:
             )
         for name, p in zip(self.names, self.points):
             for a in range(sc.dim):
-                if not sc.periodic[a] and not sc.lo[a] <= p[a] <= sc.hi[a]:
+                if not sc.lo[a] <= p[a] <= sc.hi[a]:
                     raise ValueError(
                         f"probe {name}: {'xyz'[a]} = {p[a]:g} is outside the domain "
                         f"[{sc.lo[a]:g}, {sc.hi[a]:g}]"

@@ -12,6 +12,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "examples"))
 
 import elliptical_drop  # noqa: E402
 import gresho_chan  # noqa: E402
+import sloshing_tank_3d  # noqa: E402
 
 
 def test_elliptical_drop_semi_axis_follows_the_ode():
@@ -31,7 +32,12 @@ def test_gresho_chan_vortex_holds():
 
 
 def test_examples_are_short():
-    for name in ("elliptical_drop.py", "gresho_chan.py", "hydrostatic_tank.py"):
+    for name in (
+        "elliptical_drop.py",
+        "gresho_chan.py",
+        "hydrostatic_tank.py",
+        "sloshing_tank_3d.py",
+    ):
         code = [
             ln
             for ln in (Path(__file__).resolve().parents[2] / "examples" / name)
@@ -40,3 +46,13 @@ def test_examples_are_short():
             if ln.strip() and not ln.strip().startswith("#")
         ]
         assert len(code) <= 60, name
+
+
+@pytest.mark.slow
+def test_sloshing_tank_3d_period_follows_linear_theory():
+    """nx = 20 (dx = 0.05, about 2100 fluid particles), A/d = 0.1, to 1.2 periods: the first
+    mode's period from the probes within 5 % of linear theory's 1.182 s (measured 1.156 s,
+    2.2 % short)."""
+    r = sloshing_tank_3d.run()
+    assert r["period"] == pytest.approx(1.182, abs=1e-3)
+    assert abs(r["measured"] - r["period"]) < 0.05 * r["period"]
