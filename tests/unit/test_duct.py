@@ -130,3 +130,16 @@ def test_slow_transient_and_steady_error_bound_and_order():
         [runs[nx][2.0]["linf"] for nx in (10, 20, 40)], (10, 20, 40), (0.0215, 0.0071, 0.002), 1.4
     )
     check([runs[nx][51.0]["linf"] for nx in (10, 20)], (10, 20), (0.035, 0.0134), 1.1)
+
+
+def test_3d_restart_is_exact(tmp_path):
+    """A 3D run restarted from a mid-run snapshot reaches the uninterrupted run's bits."""
+    c = cases.get("duct")
+    a = c.make(nx=6)
+    edacsph.Simulation(a, "edac", tf=100.0, max_steps=10, pfreq=5, output_dir=tmp_path).run()
+    b = edacsph.Simulation.restart(tmp_path / "duct_000005.h5", tf=100.0, max_steps=10)
+    b.run()
+    fa, fb = a.fluid, b.scene.fluid
+    ia, ib = np.lexsort((fa.x, fa.y, fa.z)), np.lexsort((fb.x, fb.y, fb.z))
+    for prop in ("x", "y", "z", "u", "v", "w", "p"):
+        np.testing.assert_array_equal(fa[prop][ia], fb[prop][ib], err_msg=prop)
