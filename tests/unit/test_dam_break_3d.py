@@ -9,7 +9,10 @@ p/(rho g H) against T = t sqrt(g/H), impact = first p* >= 0.5 at P1:
     edac     2.174      2.43 (2.227)
     wcsph    2.136      4.25 (2.532)
 
-At this resolution the front runs late (T 2.17 instead of 1.67, 30 %): ten particles across the
+At nx = 20 (dx = 0.0275 m, 32400 fluid, 50382 wall particles) EDAC's impact comes at T = 2.00
+(peak p* 6.5 at T 2.03; P3 2.03, 7.9): the lag shrinks with the resolution.
+
+At nx = 10 the front runs late (T 2.17 instead of 1.67, 30 %): ten particles across the
 column, the artificial viscosity alpha h c0 / 10 = 0.023 m^2/s holds it back on the floor.
 """
 
