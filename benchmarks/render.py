@@ -192,6 +192,23 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "the size (on 2 threads it also counts each OpenMP region's fork and join).",
         [("n", "N"), ("threads", "threads"), ("share", "Python's share"), ("bound", "bound")],
     ),
+    "speed_3d": (
+        "3D step throughput and memory against PySPH (`speed_3d.py`)",
+        "SPHERIC Test 2 dam break, WCSPH, Wendland C2 at h = 1.3 dx, alpha = 0.25, one thread, "
+        "same dx: time of a step as the difference of a long and a short run; bytes per "
+        "particle as the peak resident size over that of a tiny run. Particles include the "
+        "walls (edacsph: 3 layers and a solid obstacle; PySPH's example: 1 layer).",
+        [
+            ("code", "code"),
+            ("dx", "dx"),
+            ("particles", "particles"),
+            ("fluid", "fluid"),
+            ("s_per_step", "s / step"),
+            ("ns_per_particle_step", "ns / particle-step"),
+            ("ns_per_fluid_step", "ns / fluid-particle-step"),
+            ("bytes_per_particle", "B / particle"),
+        ],
+    ),
     "build_and_tests": (
         "Build and test-suite time",
         "Wall time of a fresh `pip install .` into an empty virtual environment (dependencies "
