@@ -74,6 +74,9 @@ class Simulation:
         refused; a restart continuing its own run there is always allowed)
     single_precision_rates, rate_bits : the rates carried between steps are float32 values of
         ``rate_bits`` significant bits (default 16; 24 is plain float32); False keeps float64
+    probes : a :class:`~edacsph.probes.Probes`: fields sampled at points every k steps
+        (``probes.csv`` in the output directory)
+    writers : further writers called on their triggers (:mod:`edacsph.writers`)
     **scheme_options : the scheme's options, when ``scheme`` is a name
 
     Three sets of parameters are kept apart: ``scene.params`` (the physics, never changed by a
@@ -105,6 +108,8 @@ class Simulation:
         rate_bits: int = 16,
         overwrite: bool = False,
         allow_high_mach: bool = False,
+        probes: Any = None,
+        writers: Any = (),
         _restart: dict | None = None,
         **scheme_options: Any,
     ) -> None:
@@ -205,6 +210,7 @@ class Simulation:
         # the state the blow-up bounds are measured from: the one the first run() starts from
         # (a restart: the snapshot's), found by _bounds()
         self._reference: _guard.Reference | None = None
+        self._attach_writers(probes, writers)
 
     @classmethod
     @_validate.restart_errors
@@ -441,6 +447,19 @@ class Simulation:
         if self._rundir is not None:
             self._rundir.release()
 
+    def _attach_writers(self, probes: Any, writers: Any) -> None:
+        from .writers import check_writers
+
+        self.probes = probes
+        self.writers = check_writers(([] if probes is None else [probes]) + check_writers(writers))
+        for w in self.writers:
+            w.attach(self)
+
+    def _call_writers(self) -> None:
+        for w in self.writers:
+            if self.step_count % w.every == 0:
+                w.sample(self)
+
     # -- parameters ----------------------------------------------------------------------------
     @property
     def params(self) -> dict[str, Any]:
@@ -598,6 +617,7 @@ class Simulation:
                 steps_done += 1
                 self.t = self.t + dt
                 self._check(bounds)
+                self._call_writers()
                 if self.step_count % self.pfreq == 0:
                     self.write()
                 progress.update(self.t, self.step_count)
@@ -606,6 +626,8 @@ class Simulation:
         finally:
             restore()
             progress.close()
+            for w in self.writers:
+                w.flush(self)
             self.info.wall_time += time.perf_counter() - t_start
             self.info.steps = self.step_count
             self.info.t = self.t

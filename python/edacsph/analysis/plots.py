@@ -171,7 +171,14 @@ def _dam_break(files: list[Path], out: Path) -> Path:
     return out
 
 
+def _duct(files: list[Path], out: Path) -> Path:
+    from .plots3d import duct_comparison
+
+    return duct_comparison(files, out)
+
+
 _COMPARISONS = {
+    "duct": _duct,
     "taylor_green": _taylor_green,
     "poiseuille": _channel,
     "couette": _channel,
@@ -190,7 +197,8 @@ _NEEDS = {
 
 def plot_run(run_dir: str | os.PathLike, quantities: tuple[str, ...] | None = None) -> list[Path]:
     """All figures of a run directory, written into it: the last snapshot coloured by each
-    quantity, the dam break also near t = 0.6, and the case's comparison. Returns the paths.
+    quantity (3D: a slice through the mid-plane), the dam break also near t = 0.6, the probes
+    (when the run wrote probes.csv) and the case's comparison. Returns the paths.
 
     ``quantities`` default: ``p`` and ``speed``, those of them the snapshots hold (a run
     written with ``--fields`` may lack them); a quantity asked for must be there."""
@@ -203,7 +211,7 @@ def plot_run(run_dir: str | os.PathLike, quantities: tuple[str, ...] | None = No
         fluid = last["arrays"]["fluid"]
         speed = all(c in fluid for c in ("u", "v", "w")[: int(last["dim"])])
         quantities = tuple(q for q, ok in (("p", "p" in fluid), ("speed", speed)) if ok)
-    written = [plot_field(last, d / f"{last['case']}_{q}.png", q) for q in quantities]
+    written = _fields_and_probes(d, last, quantities)
     if last["case"] == "dam_break" and "p" in last["arrays"]["fluid"]:
         times = [read_snapshot(p)["t"] for p in files]
         k = int(np.argmin(np.abs(np.array(times) - 0.6)))
@@ -211,6 +219,16 @@ def plot_run(run_dir: str | os.PathLike, quantities: tuple[str, ...] | None = No
     comp = case_comparison(d, d / f"{last['case']}_comparison.png")
     if comp is not None:
         written.append(comp)
+    return written
+
+
+def _fields_and_probes(d: Path, last: dict[str, Any], quantities: tuple[str, ...]) -> list[Path]:
+    from .plots3d import plot_probes, plot_slice
+
+    draw = plot_slice if int(last.get("dim", 2)) == 3 else plot_field
+    written = [draw(last, d / f"{last['case']}_{q}.png", q) for q in quantities]
+    if (d / "probes.csv").exists():
+        written.append(plot_probes(d, d / f"{last['case']}_probes.png"))
     return written
 
 

@@ -182,6 +182,8 @@ class Case:
     #: (error name, limit, scheme): a finished run whose ``errors()[name]`` exceeds ``limit`` has
     #: lost its flow, and the CLI says so in its last line, naming the scheme that serves the case
     flow_lost: ClassVar[tuple[str, float, str] | None] = None
+    #: steps between probe samples of the case's own probes (``--probe-every`` overrides)
+    probe_every: ClassVar[int] = 10
 
     # -- the declaration ------------------------------------------------------------------------
     def parameters(self) -> dict[str, Param]:
@@ -192,7 +194,7 @@ class Case:
             "dim",
             int,
             self.dims[0],
-            doc="spatial dimension" + (" (2D only)" if len(self.dims) == 1 else ""),
+            doc="spatial dimension" + (f" ({self.dims[0]}D only)" if len(self.dims) == 1 else ""),
             choices=tuple(self.dims),
         )
         if self.walls:
@@ -264,6 +266,11 @@ class Case:
             name = self.default_scheme if scheme is None else scheme
             scheme = schemes.get(name, **self.scheme_options(name))
         return int(scheme.wall_layers(dim))
+
+    def probes(self, params: dict[str, Any]) -> dict[str, tuple[float, ...]]:
+        """Points (name -> position) that a command-line run samples into ``probes.csv``, for a
+        scene with these ``params`` (``scene.params``); none unless the case declares some."""
+        return {}
 
     # -- implemented by each case --------------------------------------------------------------
     def build(self, p: SimpleNamespace) -> Scene:
