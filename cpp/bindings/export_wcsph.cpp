@@ -1,44 +1,10 @@
-// Weakly compressible SPH: the fused rate stage and the XSPH advection on a System2D/System3D, and
-// the Tait equation of state on NumPy arrays. Free functions (taking the system) so that this file
-// adds a scheme without touching export_solver.cpp.
+// Weakly compressible SPH: WcsphParams, the rate stage wcsph_rates(system, params), the XSPH
+// advection, and the Tait equation of state on NumPy arrays.
 #include "common.hpp"
 #include "core/schemes/wcsph.hpp"
 
 namespace edacsph::bind {
 namespace {
-
-template <int D>
-void rates(System<D>& s, double rho0, double c0, double gamma, double alpha, double beta, double nu, bool tensile,
-           double dx, double delta, double xsph, bool clamp_wall_pressure, const std::vector<double>& g) {
-  if (g.size() != D) throw InputError("g: expected " + std::to_string(D) + " components");
-  WcsphParams<D> P;
-  P.rho0 = rho0;
-  P.c0 = c0;
-  P.gamma = gamma;
-  P.h = s.h();
-  P.eta2 = 0.01 * s.h() * s.h();
-  P.alpha = alpha;
-  P.beta = beta;
-  P.nu = nu;
-  P.tensile = tensile;
-  P.dx = dx;
-  P.delta = delta;
-  P.xsph = xsph;
-  P.clamp_wall_pressure = clamp_wall_pressure;
-  for (int a = 0; a < D; ++a) P.g[a] = g[a];
-  with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { wcsph_rates(s, k, P); });
-}
-
-template <int D>
-void def_system_functions(py::module_& m, const std::string& sfx) {
-  using release = py::call_guard<py::gil_scoped_release>;
-  m.def(("wcsph_rates_" + sfx).c_str(), &rates<D>, py::arg("system"), py::arg("rho0"), py::arg("c0"), py::arg("gamma"),
-        py::arg("alpha"), py::arg("beta"), py::arg("nu"), py::arg("tensile"), py::arg("dx"), py::arg("delta"),
-        py::arg("xsph"), py::arg("clamp_wall_pressure"), py::arg("g"), release(),
-        "Tait pressure, Adami walls (p_w, rho_w = Tait^-1(p_w)), then arho, au.. and the XSPH correction.");
-  m.def(("wcsph_xsph_advect_" + sfx).c_str(), [](System<D>& s, double step) { xsph_advect(s, step); },
-        py::arg("system"), py::arg("step"), release(), "x += step * (u_xsph, v_xsph[, w_xsph]), then wrap.");
-}
 
 enum class TaitFn { Pressure, Density, SoundSpeed };
 
@@ -60,8 +26,28 @@ py::array_t<double> tait(TaitFn fn, const ArrayD& in, double rho0, double c0, do
 }  // namespace
 
 void export_wcsph(py::module_& m) {
-  def_system_functions<2>(m, "2d");
-  def_system_functions<3>(m, "3d");
+  using P = WcsphParams;
+  ParamsClass<P>(m, "WcsphParams", "Parameters of the WCSPH rates (cpp/core/schemes/wcsph.hpp).")
+      .field("rho0", &P::rho0, "reference density of the Tait law")
+      .field("c0", &P::c0, "reference sound speed of the Tait law")
+      .field("gamma", &P::gamma, "Tait exponent (>= 1)")
+      .field("eta2", &P::eta2, "regulariser of 1/(r^2 + eta2); None: 0.01 h^2")
+      .field("alpha", &P::alpha, "Monaghan artificial viscosity alpha")
+      .field("beta", &P::beta, "Monaghan artificial viscosity beta")
+      .field("nu", &P::nu, "Morris laminar kinematic viscosity (0: off)")
+      .field("tensile", &P::tensile, "Monaghan's tensile correction (needs dx)")
+      .field("dx", &P::dx, "initial particle spacing, for f = W/W(dx)")
+      .field("delta", &P::delta, "Molteni-Colagrossi density diffusion (0: off)")
+      .field("xsph", &P::xsph, "XSPH epsilon (0: off)")
+      .field("clamp_wall_pressure", &P::clamp_wall_pressure, "keep the Adami wall pressure >= 0")
+      .field("g", &P::g, "body force, one component per dimension (empty: none)");
+  def_rate_stage<P>(
+      m, "wcsph_rates", [](auto& s, const auto& k, const P& p) { wcsph_rates(s, k, p); },
+      "Tait pressure, Adami walls (p_w, rho_w = Tait^-1(p_w)), then arho, au.. and the XSPH correction.");
+  def_stage(
+      m, "xsph_advect", [](System<2>& s, double step) { xsph_advect(s, step); },
+      [](System<3>& s, double step) { xsph_advect(s, step); }, "x += step * (u_xsph, v_xsph[, w_xsph]), then wrap.",
+      py::arg("step"));
   auto def_tait = [&](const char* name, TaitFn fn, const char* in, const char* doc) {
     m.def(
         name, [fn](const ArrayD& a, double rho0, double c0, double gamma) { return tait(fn, a, rho0, c0, gamma); },

@@ -18,6 +18,9 @@ PYBIND11_MODULE(_core, m) {
   bind::export_kernels(m);
   bind::export_particles(m);
   bind::export_neighbors(m);
-  bind::export_solver(m);
+  bind::export_system(m);
+  bind::export_edac(m);
+  bind::export_tv(m);
   bind::export_wcsph(m);
+  bind::export_terms(m);
 }

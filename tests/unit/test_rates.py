@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import edacsph
-from edacsph import cases
+from edacsph import _core, cases
 
 AX = ("x", "y", "z")
 VEL = ("u", "v", "w")
@@ -210,7 +210,7 @@ def test_tv_rates(case, kernel):
     s.number_density(True)
     randomise(sim)
     s.wall_bc(P["g"], False)
-    s.tv_rates(P["c0"], P["nu"], P["nu_edac"], P["eta2"], P["pb"], True, True, P["g"])
+    s.tv_rates(sim.scheme.rate_params())
     f = sim.scene.fluid
     # tv_rates finds p_avg itself (randomise left noise in pavg): the same bits as the separate
     # average_pressure stage, which is checked against NumPy above
@@ -327,7 +327,9 @@ def test_edac_rates(case, kernel, form, av_alpha, pushes_only):
     s.wall_bc(P["g"], False)
     if pushes_only:  # negative fluid pressures next to the walls
         sim.scene.fluid["p"] = sim.scene.fluid["p"] - 0.3
-    s.edac_rates(P["c0"], P["nu"], P["nu_edac"], P["eta2"], journal, P["g"], av_alpha, pushes_only)
+    params = sim.scheme.rate_params()
+    params.alpha_av, params.wall_pushes_only = av_alpha, pushes_only
+    _core.edac_rates(s, params)  # the free-function spelling of s.edac_rates(params)
     (acc, accm), (dp, dpm) = edac_reference(sim, journal, av_alpha, pushes_only)
     f = sim.scene.fluid
     for a in range(sim.scene.dim):

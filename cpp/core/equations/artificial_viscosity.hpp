@@ -7,6 +7,8 @@
 // Only approaching pairs are damped; the pair term is symmetric, so momentum is conserved.
 #pragma once
 
+#include "../sph/pair_term.hpp"
+
 namespace edacsph::eq {
 
 // mu_ij, from h, u_ij . x_ij and ir2 = 1/(r^2 + eta2).
@@ -21,3 +23,29 @@ inline double monaghan_av(double mj, double alpha, double beta, double cbar, dou
 }
 
 }  // namespace edacsph::eq
+
+namespace edacsph {
+
+// Term: Monaghan's artificial viscosity (above). PER_PARTICLE_C: cbar_ij = (c_i + c_j)/2 from the
+// sound-speed column cs (WCSPH); otherwise the constant c0 on both sides (EDAC, whose c_s is fixed).
+// rhobar_ij enters as 2 (1/(rho_i + rho_j)), which equals 2/(rho_i + rho_j) to the bit (a factor 2
+// is exact) and shares the reciprocal of the other terms.
+template <bool PER_PARTICLE_C>
+struct ArtificialViscosity {
+  static constexpr unsigned kOutputs = out::kGradW, kFactors = PER_PARTICLE_C ? factor::kSoundSpeed : 0u;
+  static constexpr bool kWallSources = true;
+  double alpha = 0.0, beta = 0.0, h = 0.0, c0 = 0.0;
+
+  template <int D>
+  NoState begin(const Dest<D>&, const RowContext<D>&) const {
+    return {};
+  }
+  template <class Q>
+  void pair(const Q& q, const NoState&, Entry& e) const {
+    const double uxd = q.du_dot_x();
+    const double cbar = PER_PARTICLE_C ? 0.5 * (q.d.c + q.s.cs[q.j]) : c0;
+    e.s += eq::monaghan_av(q.mj(), alpha, beta, cbar, eq::monaghan_av_mu(h, uxd, q.ir2), 2.0 * q.inv_rho_sum(), uxd);
+  }
+};
+
+}  // namespace edacsph

@@ -2,6 +2,8 @@
 // (negative), ir2 = 1/(r^2 + eta2) with eta2 = 0.01 h^2.
 #pragma once
 
+#include "../sph/pair_term.hpp"
+
 namespace edacsph::eq {
 
 // Continuity in the usual SPH form (Monaghan 1992, ARAA 30, 543-574; Monaghan 2005, Rep. Prog.
@@ -19,3 +21,39 @@ inline double density_diffusion(double two_dhc, double rhoi_minus_rhoj, double F
 }
 
 }  // namespace edacsph::eq
+
+namespace edacsph {
+
+// Term: the continuity equation (continuity above; WCSPH).
+struct Continuity {
+  static constexpr unsigned kOutputs = out::kDensityRate, kFactors = 0u;
+  static constexpr bool kWallSources = true;
+
+  template <int D>
+  NoState begin(const Dest<D>&, const RowContext<D>&) const {
+    return {};
+  }
+  template <class Q>
+  void pair(const Q& q, const NoState&, Entry& e) const {
+    e.arho += eq::continuity(q.mj(), q.du_dot_g());
+  }
+};
+
+// Term: Molteni-Colagrossi density diffusion (density_diffusion above; WCSPH's delta-SPH),
+// two_dhc = 2 delta h c0 (0: a zero term).
+struct DensityDiffusion {
+  static constexpr unsigned kOutputs = out::kDensityRate, kFactors = factor::kMRho;
+  static constexpr bool kWallSources = true;
+  double two_dhc = 0.0;
+
+  template <int D>
+  NoState begin(const Dest<D>&, const RowContext<D>&) const {
+    return {};
+  }
+  template <class Q>
+  void pair(const Q& q, const NoState&, Entry& e) const {
+    e.arho += eq::density_diffusion(two_dhc, q.d.rho - q.rhoj(), q.Fij, q.ir2, q.s.m_rho[q.j]);
+  }
+};
+
+}  // namespace edacsph

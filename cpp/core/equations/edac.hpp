@@ -4,6 +4,7 @@
 // ir2 = 1/(r^2 + eta2).
 #pragma once
 
+#include "../sph/pair_term.hpp"
 #include "interparticle.hpp"
 
 namespace edacsph::eq {
@@ -27,3 +28,64 @@ inline double edac_diffusion_ipa(double Xm, double etaij, double dp, double Fij,
 }
 
 }  // namespace edacsph::eq
+
+namespace edacsph {
+
+// Term: -rho_i c_s^2 div u_i (edac_divergence above; every EDAC form).
+struct EdacDivergence {
+  static constexpr unsigned kOutputs = out::kPressureRate, kFactors = factor::kMRho;
+  static constexpr bool kWallSources = true;
+  double c0 = 0.0;
+
+  struct State {
+    double rhoi_c2;
+  };
+  template <int D>
+  State begin(const Dest<D>& d, const RowContext<D>&) const {
+    const double c2 = c0 * c0;
+    return {d.rho * c2};
+  }
+  template <class Q>
+  void pair(const Q& q, const State& st, Entry& e) const {
+    e.ap += eq::edac_divergence(st.rhoi_c2, q.s.m_rho[q.j], q.du_dot_g());
+  }
+};
+
+// Term: the seed form's pressure diffusion (edac_diffusion_seed above), nu_edac = alpha h c_s/8.
+struct EdacDiffusionSeed {
+  static constexpr unsigned kOutputs = out::kPressureRate, kFactors = factor::kMRho;
+  static constexpr bool kWallSources = true;
+  double nu_edac = 0.0;
+
+  template <int D>
+  NoState begin(const Dest<D>&, const RowContext<D>&) const {
+    return {};
+  }
+  template <class Q>
+  void pair(const Q& q, const NoState&, Entry& e) const {
+    e.ap += eq::edac_diffusion_seed(q.s.m_rho[q.j], nu_edac, q.d.p - q.pj(), q.Fij, q.ir2);
+  }
+};
+
+// Term: the journal form's inter-particle averaged pressure diffusion (edac_diffusion_ipa above).
+struct EdacDiffusionIpa {
+  static constexpr unsigned kOutputs = out::kPressureRate, kFactors = factor::kV2;
+  static constexpr bool kWallSources = true;
+  double nu_edac = 0.0;
+
+  struct State {
+    double two_nue_rhoi;
+  };
+  template <int D>
+  State begin(const Dest<D>& d, const RowContext<D>&) const {
+    return {2.0 * nu_edac * d.rho};
+  }
+  template <class Q>
+  void pair(const Q& q, const State& st, Entry& e) const {
+    const double rr = q.rhoj() * q.inv_rho_sum();  // rho_j/(rho_i + rho_j)
+    e.ap += eq::edac_diffusion_ipa(q.volume_factor(), eq::ipa_coefficient(st.two_nue_rhoi, rr), q.d.p - q.pj(), q.Fij,
+                                   q.ir2);
+  }
+};
+
+}  // namespace edacsph

@@ -4,6 +4,9 @@
 // so that a pair costs no division by a particle's property.
 #pragma once
 
+#include <algorithm>
+
+#include "../sph/pair_term.hpp"
 #include "interparticle.hpp"
 
 namespace edacsph::eq {
@@ -24,3 +27,71 @@ inline double ipa_pressure(double Xm, double pi, double rhoi, double pj, double 
 }
 
 }  // namespace edacsph::eq
+
+namespace edacsph {
+
+// p_avg_i = unweighted mean of p_j over every neighbour within the support, self and walls included
+// (Ramachandran & Puri 2019, section 3.2; fluid row rf, wall row rw; summed in LaneSums' order;
+// buf: room for either padded row).
+inline double average_pressure_of(const PaddedRow& rf, const PaddedRow& rw, const double* p, const double* pw,
+                                  double* buf) {
+  LaneSums<1> s;
+  add_gathered(s, rf, p, buf);
+  add_gathered(s, rw, pw, buf);
+  const std::size_t cnt = rf.n + rw.n;
+  return cnt > 0 ? s.total(0) / static_cast<double>(cnt) : 0.0;
+}
+
+// Term: Monaghan's symmetric pressure gradient (monaghan_pressure above; EDAC seed form, WCSPH).
+// wall_pushes_only: in fluid-wall pairs the fluid's own negative pressure counts as zero (with
+// clamped wall pressure at a free surface, a wall then only pushes).
+struct MonaghanPressure {
+  static constexpr unsigned kOutputs = out::kGradW, kFactors = factor::kInvRho | factor::kPRho2;
+  static constexpr bool kWallSources = true;
+  bool wall_pushes_only = false;
+
+  struct State {
+    double pr, pr_wall;  // p_i/rho_i^2 against fluid and wall sources
+  };
+  template <int D>
+  State begin(const Dest<D>& d, const RowContext<D>&) const {
+    if (!wall_pushes_only) return {d.p_rho2, d.p_rho2};
+    return {d.p_rho2, std::max(d.p, 0.0) * d.inv_rho * d.inv_rho};
+  }
+  template <class Q>
+  void pair(const Q& q, const State& st, Entry& e) const {
+    e.s += eq::monaghan_pressure(q.mj(), Q::fluid ? st.pr : st.pr_wall, q.s.p_rho2[q.j]);
+  }
+};
+
+// Term: the number-density pressure gradient with the inter-particle averaged pressure
+// (ipa_pressure above; EDAC journal form, EDAC-TV, TVF). SHIFT: both pressures minus the
+// destination's neighbour average p_avg,i (average_pressure_of; EDAC-TV), which is kept in `pavg`.
+// wall_pushes_only as for MonaghanPressure.
+template <bool SHIFT>
+struct IpaPressureTerm {
+  static constexpr unsigned kOutputs = out::kGradW, kFactors = factor::kV2;
+  static constexpr bool kWallSources = true;
+  bool wall_pushes_only = false;
+  double* pavg = nullptr;  // SHIFT: p_avg of every fluid particle (written)
+
+  struct State {
+    double pi, pi_wall, pa;
+  };
+  template <int D>
+  State begin(const Dest<D>& d, const RowContext<D>& c) const {
+    double pa = 0.0;
+    if constexpr (SHIFT) pa = pavg[d.i] = average_pressure_of(c.rf, c.rw, c.fluid.p, c.wall.p, c.buf);
+    const double pw = wall_pushes_only ? std::max(d.p, 0.0) : d.p;
+    return {SHIFT ? d.p - pa : d.p, SHIFT ? pw - pa : pw, pa};
+  }
+  template <class Q>
+  void pair(const Q& q, const State& st, Entry& e) const {
+    const double pj = SHIFT ? q.pj() - st.pa : q.pj();
+    e.s += eq::ipa_pressure(q.volume_factor(), Q::fluid ? st.pi : st.pi_wall, q.d.rho, pj, q.rhoj(), q.inv_rho_sum());
+  }
+};
+using IpaPressure = IpaPressureTerm<false>;
+using IpaPressureShifted = IpaPressureTerm<true>;
+
+}  // namespace edacsph

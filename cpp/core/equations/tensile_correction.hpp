@@ -9,6 +9,8 @@
 
 #include <cmath>
 
+#include "../sph/pair_term.hpp"
+
 namespace edacsph::eq {
 
 inline double tensile_R(double p, double rho) { return (p > 0.0 ? 0.01 * p : 0.2 * std::fabs(p)) / (rho * rho); }
@@ -20,3 +22,23 @@ inline double tensile_correction(double mj, double Ri, double Rj, double f) {
 }
 
 }  // namespace edacsph::eq
+
+namespace edacsph {
+
+// Term: Monaghan's artificial pressure (tensile_correction above; WCSPH), inv_wdx = 1/W(dp).
+struct TensileCorrection {
+  static constexpr unsigned kOutputs = out::kGradW, kFactors = factor::kTensileR;
+  static constexpr bool kWallSources = true;
+  double inv_wdx = 0.0;
+
+  template <int D>
+  NoState begin(const Dest<D>&, const RowContext<D>&) const {
+    return {};
+  }
+  template <class Q>
+  void pair(const Q& q, const NoState&, Entry& e) const {
+    e.s += eq::tensile_correction(q.mj(), q.d.R, q.s.R[q.j], q.kern.W(q.r) * inv_wdx);
+  }
+};
+
+}  // namespace edacsph

@@ -4,6 +4,7 @@
 // Xm = (V_i^2 + V_j^2)/m_i (interparticle.hpp).
 #pragma once
 
+#include "../sph/pair_term.hpp"
 #include "interparticle.hpp"
 
 namespace edacsph::eq {
@@ -27,3 +28,59 @@ inline double artificial_stress_term(double Xm, double S0, double S1, double S2,
 }
 
 }  // namespace edacsph::eq
+
+namespace edacsph {
+
+// Term: the background-pressure acceleration of the transport velocity (background_pressure above).
+// pb = 0: a zero term.
+struct BackgroundPressure {
+  static constexpr unsigned kOutputs = out::kTransport, kFactors = factor::kV2;
+  static constexpr bool kWallSources = true;
+  double pb = 0.0;
+
+  template <int D>
+  NoState begin(const Dest<D>&, const RowContext<D>&) const {
+    return {};
+  }
+  template <class Q>
+  void pair(const Q& q, const NoState&, Entry& e) const {
+    e.b += eq::background_pressure(pb, q.volume_factor());
+  }
+};
+
+// Term: the artificial stress (artificial_stress_term above), 0.5 X_ij (A_i + A_j) . grad_i W_ij
+// with A = rho u (x) (uhat - u), over fluid sources (a wall has no transport velocity).
+struct ArtificialStress {
+  static constexpr unsigned kOutputs = out::kRaw, kFactors = factor::kV2 | factor::kUhat;
+  static constexpr bool kWallSources = false;
+
+  // A_i as scalars (a matrix read in the pair loop stops GCC from vectorising it); the third row
+  // and column unused in 2D
+  struct State {
+    double A00, A01, A02, A10, A11, A12, A20, A21, A22;
+  };
+  template <int D>
+  State begin(const Dest<D>& d, const RowContext<D>& c) const {
+    const std::size_t i = d.i;
+    const double ru0 = d.rho * d.u0, ru1 = d.rho * d.u1, ru2 = d.rho * d.u2;
+    const double w0 = c.fluid.uhat[0][i] - d.u0, w1 = c.fluid.uhat[1][i] - d.u1, w2 = c.fluid.uhat[D - 1][i] - d.u2;
+    return {ru0 * w0, ru0 * w1, ru0 * w2, ru1 * w0, ru1 * w1, ru1 * w2, ru2 * w0, ru2 * w1, ru2 * w2};
+  }
+  template <class Q>
+  void pair(const Q& q, const State& A, Entry& e) const {
+    constexpr int D = Q::dim;
+    const std::size_t j = q.j;
+    const double Xm = q.volume_factor(), rhoj = q.rhoj();
+    const double uj0 = q.s.u[0][j], uj1 = q.s.u[1][j], uj2 = q.s.u[D - 1][j];
+    const double ru0 = rhoj * uj0, ru1 = rhoj * uj1, ru2 = rhoj * uj2;
+    const double w0 = q.s.uhat[0][j] - uj0, w1 = q.s.uhat[1][j] - uj1, w2 = q.s.uhat[D - 1][j] - uj2;
+    e.raw0 += eq::artificial_stress_term<D>(Xm, A.A00 + ru0 * w0, A.A01 + ru0 * w1, A.A02 + ru0 * w2, q.g0, q.g1, q.g2);
+    e.raw1 += eq::artificial_stress_term<D>(Xm, A.A10 + ru1 * w0, A.A11 + ru1 * w1, A.A12 + ru1 * w2, q.g0, q.g1, q.g2);
+    if constexpr (D == 3)
+      e.raw2 +=
+          eq::artificial_stress_term<D>(Xm, A.A20 + ru2 * w0, A.A21 + ru2 * w1, A.A22 + ru2 * w2, q.g0, q.g1, q.g2);
+    (void)ru2, (void)w2;
+  }
+};
+
+}  // namespace edacsph

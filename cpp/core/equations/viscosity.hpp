@@ -2,6 +2,7 @@
 // (keeps r -> 0 finite). Each function returns the factor multiplying u_ij = u_i - u_j.
 #pragma once
 
+#include "../sph/pair_term.hpp"
 #include "interparticle.hpp"
 
 namespace edacsph::eq {
@@ -20,3 +21,44 @@ inline double morris_viscosity(double mj, double nu, double rhoi, double rhoj, d
 inline double ipa_viscosity(double Xm, double etaij, double Fij, double ir2) { return Xm * etaij * Fij * ir2; }
 
 }  // namespace edacsph::eq
+
+namespace edacsph {
+
+// Term: Morris laminar viscosity (morris_viscosity above; EDAC seed form, WCSPH). nu = 0: a zero term.
+struct MorrisViscosity {
+  static constexpr unsigned kOutputs = out::kVelocity, kFactors = factor::kInvRho;
+  static constexpr bool kWallSources = true;
+  double nu = 0.0;
+
+  template <int D>
+  NoState begin(const Dest<D>&, const RowContext<D>&) const {
+    return {};
+  }
+  template <class Q>
+  void pair(const Q& q, const NoState&, Entry& e) const {
+    e.v += eq::morris_viscosity(q.mj(), nu, q.d.rho, q.rhoj(), q.d.inv_rho, q.s.inv_rho[q.j], q.Fij, q.ir2);
+  }
+};
+
+// Term: inter-particle averaged laminar viscosity (ipa_viscosity above; EDAC journal form,
+// EDAC-TV, TVF), eta~_ij = 2 nu rho_i rho_j/(rho_i + rho_j).
+struct IpaViscosity {
+  static constexpr unsigned kOutputs = out::kVelocity, kFactors = factor::kV2;
+  static constexpr bool kWallSources = true;
+  double nu = 0.0;
+
+  struct State {
+    double two_nu_rhoi;
+  };
+  template <int D>
+  State begin(const Dest<D>& d, const RowContext<D>&) const {
+    return {2.0 * nu * d.rho};
+  }
+  template <class Q>
+  void pair(const Q& q, const State& st, Entry& e) const {
+    const double rr = q.rhoj() * q.inv_rho_sum();  // rho_j/(rho_i + rho_j)
+    e.v += eq::ipa_viscosity(q.volume_factor(), eq::ipa_coefficient(st.two_nu_rhoi, rr), q.Fij, q.ir2);
+  }
+};
+
+}  // namespace edacsph

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from .. import _core
 from .base import Scheme
 
 FORMS = ("journal", "seed")
@@ -87,22 +88,26 @@ class EDAC(Scheme):
         )
         return p
 
+    def rate_params(self) -> Any:
+        """The core's parameters of the EDAC rates (``_core.EdacParams``), from ``self.p``."""
+        p = self.p
+        return _core.EdacParams(
+            c0=p["c0"],
+            nu=p["nu"],
+            nu_edac=p["nu_edac"],
+            eta2=p["eta2"],
+            journal=self.form == "journal",
+            g=p["g"],
+            alpha_av=self.av_alpha,
+            wall_pushes_only=self.wall_pushes_only,
+        )
+
     def evaluate(self, system: Any, t: float) -> None:
         p = self.p
-        journal = self.form == "journal"
-        if journal:
+        if self.form == "journal":
             system.number_density(set_rho=True)
         system.wall_bc(p["g"], self.clamp)
-        system.edac_rates(
-            p["c0"],
-            p["nu"],
-            p["nu_edac"],
-            p["eta2"],
-            journal,
-            p["g"],
-            self.av_alpha,
-            self.wall_pushes_only,
-        )
+        system.edac_rates(self.rate_params())
 
     _SCALARS = [("p", "ap", "p0")]
 
@@ -166,12 +171,27 @@ class EDACTV(EDAC):
         for v, vh in zip(("u", "v", "w")[: scene.dim], ("uhat", "vhat", "what")):
             f[vh] = f[v]
 
+    def rate_params(self) -> Any:
+        """The core's parameters of the EDAC-TV rates (``_core.TvParams``), from ``self.p``:
+        pressure minus its neighbour average, and the EDAC pressure rate."""
+        p = self.p
+        return _core.TvParams(
+            c0=p["c0"],
+            nu=p["nu"],
+            nu_edac=p["nu_edac"],
+            pb=p["pb"],
+            eta2=p["eta2"],
+            subtract_average=True,
+            edac=True,
+            g=p["g"],
+        )
+
     def evaluate(self, system: Any, t: float) -> None:
         p = self.p
         system.number_density(set_rho=True)
         system.wall_bc(p["g"], False)
         # tv_rates finds the neighbour average of p (pavg) itself, row by row
-        system.tv_rates(p["c0"], p["nu"], p["nu_edac"], p["eta2"], p["pb"], True, True, p["g"])
+        system.tv_rates(self.rate_params())
 
     def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
         system.pec_tv_step(dt, self._SCALARS, True)

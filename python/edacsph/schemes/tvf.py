@@ -37,6 +37,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from .. import _core
 from .base import Scheme
 
 
@@ -115,13 +116,27 @@ class TVF(Scheme):
         if scene.wall is not None and len(scene.wall):
             scene.wall["sigma"] = 1.0 / scene.dx**scene.dim
 
+    def rate_params(self) -> Any:
+        """The core's parameters of the TVF rates (``_core.TvParams``), from ``self.p``: no
+        average-pressure shift, no pressure rate."""
+        p = self.p
+        return _core.TvParams(
+            c0=p["c0"],
+            nu=p["nu"],
+            pb=p["pb"],
+            eta2=p["eta2"],
+            subtract_average=False,
+            edac=False,
+            g=p["g"],
+        )
+
     def evaluate(self, system: Any, t: float) -> None:
         p = self.p
         system.number_density(set_rho=True, wall_sigma=self.recompute_wall_sigma)
         system.linear_eos(p["rho0"], p["p0"])
         system.wall_bc(p["g"], False)
         system.wall_density_from_pressure(p["rho0"], p["p0"])
-        system.tv_rates(p["c0"], p["nu"], 0.0, p["eta2"], p["pb"], False, False, p["g"])
+        system.tv_rates(self.rate_params())
 
     def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
         system.kdk_tv_step(dt, True)  # kick to n+1/2, transport velocity, drift to n+1

@@ -161,37 +161,39 @@ class WCSPH(Scheme):
             scene.fluid.rho = self.eos_inverse(scene.fluid.p)
 
     # -- stages --------------------------------------------------------------------------------
-    def evaluate(self, system: Any, t: float) -> None:
+    def rate_params(self) -> Any:
+        """The core's parameters of the WCSPH rates (``_core.WcsphParams``), from ``self.p``."""
         p = self.p
-        fn = _core.wcsph_rates_2d if self.dim == 2 else _core.wcsph_rates_3d
-        fn(
-            system,
-            p["rho0"],
-            p["c0"],
-            self.gamma,
-            self.alpha,
-            self.beta,
-            p["nu"],
-            self.tensile,
-            p["dx"],
-            self.delta,
-            self.xsph,
-            self.clamp,
-            p["g"],
+        return _core.WcsphParams(
+            rho0=p["rho0"],
+            c0=p["c0"],
+            gamma=self.gamma,
+            eta2=p["eta2"],
+            alpha=self.alpha,
+            beta=self.beta,
+            nu=p["nu"],
+            tensile=self.tensile,
+            dx=p["dx"],
+            delta=self.delta,
+            xsph=self.xsph,
+            clamp_wall_pressure=self.clamp,
+            g=p["g"],
         )
+
+    def evaluate(self, system: Any, t: float) -> None:
+        system.wcsph_rates(self.rate_params())
 
     _SCALARS = [("rho", "arho", "rho0s")]
 
     def step(self, system: Any, dt: float, t: float, reorder: bool) -> None:
-        advect = _core.wcsph_xsph_advect_2d if self.dim == 2 else _core.wcsph_xsph_advect_3d
         system.pec_predict(dt, self._SCALARS)
         if self.xsph > 0:
-            advect(system, 0.5 * dt)  # with the correction of the last evaluation
+            system.xsph_advect(0.5 * dt)  # with the correction of the last evaluation
         system.update_neighbors(reorder)
         self.evaluate(system, t + 0.5 * dt)
         system.pec_correct(dt, self._SCALARS)
         if self.xsph > 0:
-            advect(system, dt)  # with the midpoint correction
+            system.xsph_advect(dt)  # with the midpoint correction
 
     def evolved(self) -> list[str]:
         return ["x", "y", "z", "u", "v", "w", "rho", "p"]

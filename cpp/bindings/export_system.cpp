@@ -1,11 +1,9 @@
-// System2D / System3D: the particle system with its neighbour lists and the scheme stages.
-// Each stage is one call that runs every particle loop in C++ with the GIL released.
+// System2D / System3D: the particle system with its neighbour lists, the stages every scheme
+// shares (number density, Adami walls) and the integrators. Each stage is one call that runs every
+// particle loop in C++ with the GIL released; the schemes' own stages are bound in export_<scheme>.cpp.
 #include <algorithm>
 
 #include "common.hpp"
-#include "core/schemes/edac.hpp"
-#include "core/schemes/transport_velocity.hpp"
-#include "core/schemes/tvf.hpp"
 #include "core/sph/integrators.hpp"
 
 namespace edacsph::bind {
@@ -23,11 +21,6 @@ std::vector<ScalarVar> scalar_vars(const std::vector<std::array<std::string, 3>>
   std::vector<ScalarVar> out;
   for (const auto& t : s) out.push_back({t[0], t[1], t[2]});
   return out;
-}
-
-void check_eos(double rho0, double p0) {
-  if (!(rho0 > 0.0) || !std::isfinite(rho0)) throw InputError("linear EOS: rho0 must be a positive finite number");
-  if (!(p0 > 0.0) || !std::isfinite(p0)) throw InputError("linear EOS: p0 must be a positive finite number");
 }
 
 py::array nl_array(const std::vector<Offset>& v) {
@@ -70,40 +63,6 @@ void export_system(py::module_& m, const char* name) {
           },
           py::arg("g"), py::arg("clamp_p"), release())
       .def(
-          "edac_rates",
-          [](S& s, double c0, double nu, double nu_edac, double eta2, bool journal, const std::vector<double>& g,
-             double alpha_av, bool wall_pushes_only) {
-            EdacParams<D> P;
-            P.h = s.h();
-            P.alpha_av = alpha_av;
-            P.wall_pushes_only = wall_pushes_only;
-            P.c0 = c0;
-            P.nu = nu;
-            P.nu_edac = nu_edac;
-            P.eta2 = eta2;
-            P.journal = journal;
-            P.g = to_vec<D>(g, "g");
-            with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { edac_rates(s, k, P); });
-          },
-          py::arg("c0"), py::arg("nu"), py::arg("nu_edac"), py::arg("eta2"), py::arg("journal"), py::arg("g"),
-          py::arg("alpha_av") = 0.0, py::arg("wall_pushes_only") = false, release())
-      .def(
-          "linear_eos",
-          [](S& s, double rho0, double p0) {
-            check_eos(rho0, p0);
-            linear_eos(s, rho0, p0);
-          },
-          py::arg("rho0"), py::arg("p0"), release(), "Fluid p = p0 (rho/rho0 - 1) (TVF).")
-      .def(
-          "wall_density_from_pressure",
-          [](S& s, double rho0, double p0) {
-            check_eos(rho0, p0);
-            wall_density_from_pressure(s, rho0, p0);
-          },
-          py::arg("rho0"), py::arg("p0"), release(), "Wall rho = rho0 (p/p0 + 1), after wall_bc (TVF).")
-      .def(
-          "average_pressure", [](S& s) { average_pressure(s); }, release())
-      .def(
           "round_rates",
           [](S& s, const std::vector<std::string>& names, int bits) {
             auto& f = s.fluid();
@@ -125,23 +84,6 @@ void export_system(py::module_& m, const char* name) {
           "Round the named fluid properties, in place, to the nearest float32 value with `bits` "
           "significant bits (24: plain float32): the carried rates, so that a snapshot holds them "
           "exactly in single precision and its shuffled bytes compress well.")
-      .def(
-          "tv_rates",
-          [](S& s, double c0, double nu, double nu_edac, double eta2, double pb, bool subtract_average, bool edac,
-             const std::vector<double>& g) {
-            TvParams<D> P;
-            P.c0 = c0;
-            P.nu = nu;
-            P.nu_edac = nu_edac;
-            P.eta2 = eta2;
-            P.pb = pb;
-            P.subtract_average = subtract_average;
-            P.edac = edac;
-            P.g = to_vec<D>(g, "g");
-            with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { tv_rates(s, k, P); });
-          },
-          py::arg("c0"), py::arg("nu"), py::arg("nu_edac"), py::arg("eta2"), py::arg("pb"), py::arg("subtract_average"),
-          py::arg("edac"), py::arg("g"), release())
       .def(
           "pec_tv_step",
           [](S& s, double dt, const std::vector<std::array<std::string, 3>>& sc, bool predict) {
@@ -195,7 +137,7 @@ void export_system(py::module_& m, const char* name) {
 
 }  // namespace
 
-void export_solver(py::module_& m) {
+void export_system(py::module_& m) {
   export_system<2>(m, "System2D");
   export_system<3>(m, "System3D");
 }

@@ -1,0 +1,118 @@
+// What a pair term is, as the rate driver (rate_driver.hpp) runs it.
+//
+// A term is a small struct: its parameters, the per-particle factors it reads (kFactors), the
+// contributions it adds (kOutputs), whether it acts on wall sources too (kWallSources), and two
+// functions:
+//   auto begin(const Dest<D>& d, const RowContext<D>& c) const
+//       once per destination: the destination's own values the term needs (its State);
+//   template <class Q> void pair(const Q& q, const State& st, Entry& e) const
+//       once per entry of the destination's rows: adds to the fields of e it declared.
+// q is a PairView: the pair's geometry, the source j and the destination, with Q::fluid telling a
+// fluid source from a wall one at compile time.
+//
+// The driver assembles an entry's contributions per output as a fixed expression,
+//   momentum   s grad_i W_ij + v (u_i - uv_j) [+ raw]      (uv: the ghost velocity of a wall)
+//   transport  b grad_i W_ij
+//   XSPH       x (u_i - u_j)
+//   scalars    ap, arho as they are
+// so that every term of a coefficient adds to it in the term list's order. Every field of an Entry
+// starts at -0.0, the identity of floating-point addition: the first term's value passes through
+// unchanged (the compiler drops the addition), and a scheme's rates round as one expression
+// written out by hand would.
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+#include "../equations/interparticle.hpp"
+#include "pair_loop.hpp"
+
+namespace edacsph {
+
+// The contributions a term adds to (Entry's fields).
+namespace out {
+constexpr unsigned kGradW = 1u;          // Entry::s, coefficient of grad_i W_ij in du_i/dt
+constexpr unsigned kVelocity = 2u;       // Entry::v, coefficient of u_i - uv_j in du_i/dt
+constexpr unsigned kRaw = 4u;            // Entry::raw0..2, added to du_i/dt as they are
+constexpr unsigned kTransport = 8u;      // Entry::b, coefficient of grad_i W_ij in the transport acceleration
+constexpr unsigned kXsph = 16u;          // Entry::x, coefficient of u_i - u_j in the XSPH correction
+constexpr unsigned kPressureRate = 32u;  // Entry::ap, dp_i/dt
+constexpr unsigned kDensityRate = 64u;   // Entry::arho, drho_i/dt
+constexpr unsigned kMomentum = kGradW | kVelocity | kRaw;
+}  // namespace out
+
+// Per-particle factors, computed once per particle by the driver (for fluid and walls) so that a
+// pair divides by no particle property.
+namespace factor {
+constexpr unsigned kInvRho = 1u;       // 1/rho
+constexpr unsigned kMRho = 2u;         // m/rho = m (1/rho)
+constexpr unsigned kPRho2 = 4u;        // p/rho^2 = p (1/rho) (1/rho)
+constexpr unsigned kV2 = 8u;           // V^2 = (1/sigma)^2 (number-density volume)
+constexpr unsigned kTensileR = 16u;    // Monaghan's R (tensile_correction.hpp)
+constexpr unsigned kSoundSpeed = 32u;  // the column cs
+constexpr unsigned kUhat = 64u;        // the transport velocity columns (fluid only)
+}  // namespace factor
+
+// One pair's contributions (see above).
+struct Entry {
+  double s = -0.0, v = -0.0, raw0 = -0.0, raw1 = -0.0, raw2 = -0.0, b = -0.0, x = -0.0, ap = -0.0, arho = -0.0;
+};
+
+// A source array as the terms read it: columns and the factors of the driver (null when no term
+// asked for them). uv is the velocity of the viscous terms: u for the fluid, the ghost velocity
+// for walls.
+template <int D>
+struct Source {
+  const double *m = nullptr, *rho = nullptr, *p = nullptr, *cs = nullptr;
+  std::array<const double*, D> u{}, uv{}, uhat{};
+  const double *inv_rho = nullptr, *m_rho = nullptr, *p_rho2 = nullptr, *V2 = nullptr, *R = nullptr;
+};
+
+// The destination (a fluid particle) as scalars, loaded once per row (u2 = u1 in 2D, unused).
+template <int D>
+struct Dest {
+  std::size_t i = 0;
+  double u0 = 0.0, u1 = 0.0, u2 = 0.0, rho = 0.0, p = 0.0, inv_m = 0.0;
+  double inv_rho = 0.0, p_rho2 = 0.0, V2 = 0.0, R = 0.0, c = 0.0;
+};
+
+// What a term's begin() may look at besides the destination: the sources and the padded rows
+// (a term such as the average pressure sums over them), and a scratch buffer with room for
+// either row (overwritten by the pair loop afterwards).
+template <int D>
+struct RowContext {
+  const Source<D>& fluid;
+  const Source<D>& wall;
+  const PaddedRow& rf;
+  const PaddedRow& rw;
+  double* buf;
+};
+
+// One entry of a row: x_ij = (x0, x1, x2) (x2 = 0 in 2D), r^2, r; grad_i W_ij = Fr x_ij = (g0, g1,
+// g2), Fij = x_ij . grad_i W_ij; ir2 = 1/(r^2 + eta2); du = u_i - u_j, dv = u_i - uv_j.
+template <int D, class K, bool FLUID>
+struct PairView {
+  static constexpr bool fluid = FLUID;  // the source is a fluid particle (else a wall particle)
+  static constexpr int dim = D;
+  const K& kern;
+  const Source<D>& s;
+  const Dest<D>& d;
+  std::size_t j;
+  double x0, x1, x2, r2, r, Fr, Fij, g0, g1, g2, ir2, du0, du1, du2, dv0, dv1, dv2;
+
+  double mj() const { return s.m[j]; }
+  double rhoj() const { return s.rho[j]; }
+  double pj() const { return s.p[j]; }
+  // 1/(rho_i + rho_j)
+  double inv_rho_sum() const { return 1.0 / (d.rho + s.rho[j]); }
+  // u_ij . grad_i W_ij and u_ij . x_ij
+  double du_dot_g() const { return D == 3 ? du0 * g0 + du1 * g1 + du2 * g2 : du0 * g0 + du1 * g1; }
+  double du_dot_x() const { return D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1; }
+  // X_ij = (V_i^2 + V_j^2)/m_i of the number-density terms (equations/interparticle.hpp)
+  double volume_factor() const { return eq::ipa_volume_factor(d.V2, s.V2[j], d.inv_m); }
+};
+
+// A term's State when it needs no destination values.
+struct NoState {};
+
+}  // namespace edacsph
