@@ -1,0 +1,412 @@
+"""Each pair term of the rate driver (cpp/core/equations/*.hpp), run alone through the driver by
+``_core.run_term``, against a direct NumPy evaluation of its formula pair by pair from the
+system's own neighbour lists; the parameter classes of the scheme stages; and the scheme term
+lists as the sums of their terms.
+
+The driver evaluates each formula with reciprocals and per-particle factors in vectorised loops,
+so it agrees with this reference to round-off, not bitwise: sums are compared with a tolerance
+relative to the sum of the magnitudes of their terms (``check``)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import pytest
+from test_rates import VEL, check, pair_geometry, randomise, row_sum, rows, scene
+
+import edacsph
+from edacsph import _core
+
+G = [0.3, -0.7]  # a body force, added to the momentum output only
+
+
+class Pairs:
+    """The entries of one list (fluid-fluid without self pairs, or fluid-wall) with every
+    quantity a term reads, per pair: ``*i`` of the destination, ``*j`` of the source."""
+
+    def __init__(self, sim: Any, key: str, src: Any) -> None:
+        f, dim = sim.scene.fluid, sim.scene.dim
+        nl = sim.system.neighbor_lists()
+        self.i, self.j, self.xij, self.r2, self.gW, self.Fij = pair_geometry(sim, nl, key, src)
+        i, j = self.i, self.j
+        self.fluid = src is f
+        self.h, self.eta2 = sim.params["h"], sim.params["eta2"]
+        self.W = sim.scheme.kernel.value(np.sqrt(self.r2), self.h)
+        self.mi, self.rhoi, self.pi = f["m"][i], f["rho"][i], f["p"][i]
+        self.mj, self.rhoj, self.pj = src["m"][j], src["rho"][j], src["p"][j]
+        self.ui = np.stack([f[VEL[a]][i] for a in range(dim)], 1)
+        self.uj = np.stack([src[VEL[a]][j] for a in range(dim)], 1)
+        ghost = ("ug", "vg", "wg")
+        self.uvj = self.uj if self.fluid else np.stack([src[ghost[a]][j] for a in range(dim)], 1)
+        if "sigma" in f:
+            self.Vi2, self.Vj2 = f["sigma"][i] ** -2.0, src["sigma"][j] ** -2.0
+        if "cs" in f:
+            self.ci, self.cj = f["cs"][i], src["cs"][j]
+        if "uhat" in f and self.fluid:
+            hat = ("uhat", "vhat", "what")
+            self.uhi = np.stack([f[hat[a]][i] for a in range(dim)], 1)
+            self.uhj = np.stack([src[hat[a]][j] for a in range(dim)], 1)
+
+    def dot(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return np.sum(a * b, axis=1)
+
+    def vec(self, coeff: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return coeff[:, None] * v
+
+
+def sources(sim: Any) -> list[tuple[str, Any]]:
+    sc = sim.scene
+    out = [("fluid-fluid", sc.fluid)]
+    if sc.wall is not None and len(sc.wall):
+        out.append(("fluid-wall", sc.wall))
+    return out
+
+
+# output name -> (fluid columns, vector?)
+OUTPUTS = {
+    "mom": (("au", "av", "aw"), True),
+    "tr": (("auhat", "avhat", "awhat"), True),
+    "xsph": (("u_xsph", "v_xsph", "w_xsph"), True),
+    "ap": (("ap",), False),
+    "arho": (("arho",), False),
+}
+
+
+def reference(sim: Any, out: str, fn: Callable[[Pairs], np.ndarray], walls: bool = True):
+    """Per-destination sums of fn's pair terms over fluid (and, with ``walls``, wall) sources,
+    and of their magnitudes; the momentum output gains the body force G."""
+    n, dim = len(sim.scene.fluid), sim.scene.dim
+    vector = OUTPUTS[out][1]
+    tot = np.zeros((n, dim) if vector else n)
+    mag = np.zeros_like(tot)
+    for key, src in sources(sim):
+        if key == "fluid-wall" and not walls:
+            continue
+        q = Pairs(sim, key, src)
+        a, b = row_sum(q.i, fn(q), n)
+        tot += a
+        mag += b
+    if out == "mom":
+        tot += np.asarray(G)[None, :dim]
+    return tot, mag
+
+
+def run_and_check(sim: Any, term: str, params: dict, out: str, fn, walls: bool = True) -> None:
+    f, dim = sim.scene.fluid, sim.scene.dim
+    cols, vector = OUTPUTS[out]
+    for c in cols[: dim if vector else 1]:
+        f[c] = np.full(len(f), 1e300)  # every value must be written
+    _core.run_term(sim.system, term, params, sim.params["eta2"], G[:dim])
+    ref, mag = reference(sim, out, fn, walls)
+    if vector:
+        for a in range(dim):
+            check(f[cols[a]], ref[:, a], mag[:, a], f"{term}: {cols[a]}")
+    else:
+        check(f[cols[0]], ref, mag, f"{term}: {cols[0]}")
+    assert np.abs(ref).max() > 0
+
+
+def prepared(case: str, scheme: str, seed: int = 7, **kw: Any) -> Any:
+    """A simulation of ``case`` whose state is randomised (every term sees non-trivial values),
+    with the walls' Adami state found from it; WCSPH-like columns (cs) random and positive."""
+    sim = edacsph.Simulation(scene(case), scheme, tf=1.0, **kw)
+    s = sim.system
+    if "sigma" in sim.scene.fluid:
+        s.number_density(True)
+    randomise(sim, seed)
+    sc, rng = sim.scene, np.random.default_rng(seed + 1)
+    s.wall_bc(sim.params["g"], False)
+    for pa in (sc.fluid, sc.wall):
+        if pa is not None and len(pa) and "cs" in pa:
+            pa["cs"] = rng.uniform(5.0, 15.0, len(pa))
+    if sc.wall is not None and len(sc.wall):
+        sc.wall["rho"] = rng.uniform(0.9, 1.1, len(sc.wall))
+        sc.fluid["p"] = sc.fluid["p"] - 0.3  # some negative pressures (wall_pushes_only, tensile)
+    return sim
+
+
+CASES = ["taylor_green", "poiseuille"]
+
+
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("pushes_only", [False, True])
+def test_monaghan_pressure(case, pushes_only):
+    sim = prepared(case, "edac", form="seed")
+
+    def fn(q):
+        pi = np.maximum(q.pi, 0.0) if pushes_only and not q.fluid else q.pi
+        return q.vec(-q.mj * (pi / q.rhoi**2 + q.pj / q.rhoj**2), q.gW)
+
+    run_and_check(sim, "monaghan_pressure", dict(wall_pushes_only=pushes_only), "mom", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("pushes_only", [False, True])
+def test_ipa_pressure(case, pushes_only):
+    sim = prepared(case, "edac")
+
+    def fn(q):
+        pi = np.maximum(q.pi, 0.0) if pushes_only and not q.fluid else q.pi
+        pt = (q.rhoj * pi + q.rhoi * q.pj) / (q.rhoi + q.rhoj)
+        return q.vec(-(q.Vi2 + q.Vj2) / q.mi * pt, q.gW)
+
+    run_and_check(sim, "ipa_pressure", dict(wall_pushes_only=pushes_only), "mom", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_ipa_pressure_shifted(case):
+    sim = prepared(case, "edac-tv")
+    f = sim.scene.fluid
+    n = len(f)
+    psum, cnt = np.zeros(n), np.zeros(n)
+    nl = sim.system.neighbor_lists()
+    for key, src in sources(sim):  # every neighbour, self included
+        i, j = rows(*nl[key])
+        np.add.at(psum, i, src["p"][j])
+        np.add.at(cnt, i, 1.0)
+    pavg = psum / cnt
+
+    def fn(q):
+        pa = pavg[q.i]
+        pt = (q.rhoj * (q.pi - pa) + q.rhoi * (q.pj - pa)) / (q.rhoi + q.rhoj)
+        return q.vec(-(q.Vi2 + q.Vj2) / q.mi * pt, q.gW)
+
+    run_and_check(sim, "ipa_pressure_shifted", {}, "mom", fn)
+    np.testing.assert_allclose(f["pavg"], pavg, rtol=1e-13, atol=1e-13)
+
+
+def av_reference(alpha, beta, cbar):
+    def fn(q):
+        uxd = np.sum((q.ui - q.uj) * q.xij, axis=1)
+        mu = q.h * uxd / (q.r2 + q.eta2)
+        c = cbar(q)
+        Pi = np.where(uxd < 0, (-alpha * c * mu + beta * mu * mu) / (0.5 * (q.rhoi + q.rhoj)), 0.0)
+        return q.vec(-q.mj * Pi, q.gW)
+
+    return fn
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_artificial_viscosity_constant_sound_speed(case):
+    sim = prepared(case, "edac", form="seed")
+    c0 = sim.params["c0"]
+    fn = av_reference(0.3, 0.2, lambda q: c0)
+    run_and_check(sim, "artificial_viscosity", dict(alpha=0.3, beta=0.2, c0=c0), "mom", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_artificial_viscosity_particle_sound_speed(case):
+    sim = prepared(case, "wcsph")
+    fn = av_reference(0.3, 0.2, lambda q: 0.5 * (q.ci + q.cj))
+    run_and_check(sim, "artificial_viscosity_cs", dict(alpha=0.3, beta=0.2), "mom", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_morris_viscosity(case):
+    sim = prepared(case, "edac", form="seed")
+    nu = 0.05
+
+    def fn(q):
+        c = q.mj * nu * (q.rhoi + q.rhoj) / (q.rhoi * q.rhoj) * q.Fij / (q.r2 + q.eta2)
+        return q.vec(c, q.ui - q.uvj)
+
+    run_and_check(sim, "morris_viscosity", dict(nu=nu), "mom", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_ipa_viscosity(case):
+    sim = prepared(case, "edac")
+    nu = 0.05
+
+    def fn(q):
+        eta = 2 * (nu * q.rhoi) * (nu * q.rhoj) / (nu * q.rhoi + nu * q.rhoj)
+        c = (q.Vi2 + q.Vj2) / q.mi * eta * q.Fij / (q.r2 + q.eta2)
+        return q.vec(c, q.ui - q.uvj)
+
+    run_and_check(sim, "ipa_viscosity", dict(nu=nu), "mom", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_edac_divergence(case):
+    sim = prepared(case, "edac")
+    c0 = 7.0
+
+    def fn(q):
+        return q.rhoi / q.rhoj * c0**2 * q.mj * q.dot(q.ui - q.uj, q.gW)
+
+    run_and_check(sim, "edac_divergence", dict(c0=c0), "ap", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_edac_diffusion_seed(case):
+    sim = prepared(case, "edac", form="seed")
+    nue = 0.4
+
+    def fn(q):
+        return 2 * q.mj / q.rhoj * nue * (q.pi - q.pj) * q.Fij / (q.r2 + q.eta2)
+
+    run_and_check(sim, "edac_diffusion_seed", dict(nu_edac=nue), "ap", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_edac_diffusion_ipa(case):
+    sim = prepared(case, "edac")
+    nue = 0.4
+
+    def fn(q):
+        eta = 2 * nue * q.rhoi * q.rhoj / (q.rhoi + q.rhoj)
+        return (q.Vi2 + q.Vj2) / q.mi * eta * (q.pi - q.pj) * q.Fij / (q.r2 + q.eta2)
+
+    run_and_check(sim, "edac_diffusion_ipa", dict(nu_edac=nue), "ap", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_continuity(case):
+    sim = prepared(case, "wcsph")
+    run_and_check(sim, "continuity", {}, "arho", lambda q: q.mj * q.dot(q.ui - q.uj, q.gW))
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_density_diffusion(case):
+    sim = prepared(case, "wcsph")
+    delta, c0 = 0.1, 12.0
+
+    def fn(q):
+        return delta * q.h * c0 * 2 * (q.rhoi - q.rhoj) * q.Fij / (q.r2 + q.eta2) * q.mj / q.rhoj
+
+    run_and_check(sim, "density_diffusion", dict(delta=delta, c0=c0), "arho", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_tensile_correction(case):
+    sim = prepared(case, "wcsph")
+    dx = sim.scene.dx
+    wdx = sim.scheme.kernel.value(np.array([dx]), sim.params["h"])[0]
+
+    def R(p, rho):
+        return np.where(p > 0, 0.01 * p, 0.2 * np.abs(p)) / rho**2
+
+    def fn(q):
+        return q.vec(-q.mj * (R(q.pi, q.rhoi) + R(q.pj, q.rhoj)) * (q.W / wdx) ** 4, q.gW)
+
+    run_and_check(sim, "tensile_correction", dict(dx=dx), "mom", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_background_pressure(case):
+    sim = prepared(case, "edac-tv")
+    pb = 3.0
+    fn = lambda q: q.vec(-pb * (q.Vi2 + q.Vj2) / q.mi, q.gW)  # noqa: E731
+    run_and_check(sim, "background_pressure", dict(pb=pb), "tr", fn)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_artificial_stress(case):
+    sim = prepared(case, "edac-tv")
+    f, rng = sim.scene.fluid, np.random.default_rng(11)
+    for c in ("uhat", "vhat"):
+        f[c] = f[c] + rng.uniform(-0.2, 0.2, len(f))
+
+    def fn(q):
+        Ai = (q.rhoi[:, None] * q.ui)[:, :, None] * (q.uhi - q.ui)[:, None, :]
+        Aj = (q.rhoj[:, None] * q.uj)[:, :, None] * (q.uhj - q.uj)[:, None, :]
+        return q.vec((q.Vi2 + q.Vj2) / q.mi, 0.5 * np.einsum("pab,pb->pa", Ai + Aj, q.gW))
+
+    run_and_check(sim, "artificial_stress", {}, "mom", fn, walls=False)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_xsph(case):
+    sim = prepared(case, "wcsph", xsph=0.5)
+    eps = 0.5
+    fn = lambda q: q.vec(-eps * q.mj * q.W / (0.5 * (q.rhoi + q.rhoj)), q.ui - q.uj)  # noqa: E731
+    run_and_check(sim, "xsph", dict(eps=eps), "xsph", fn, walls=False)
+
+
+def test_run_term_refuses_unknown_terms_and_missing_parameters():
+    sim = prepared("poiseuille", "edac")
+    with pytest.raises(ValueError, match="unknown term 'nope'.*ipa_pressure"):
+        _core.run_term(sim.system, "nope", {}, 1e-4, [0.0, 0.0])
+    with pytest.raises(ValueError, match="'nu' missing"):
+        _core.run_term(sim.system, "ipa_viscosity", {}, 1e-4, [0.0, 0.0])
+
+
+# -- a scheme's term list: its rates are the sums of its terms' --------------------------------
+SCHEME_TERMS = {
+    "edac-journal": (
+        dict(scheme="edac"),
+        [("ipa_pressure", {}), ("ipa_viscosity", "nu"), ("edac_diffusion_ipa", "nu_edac")],
+        [("edac_divergence", "c0")],
+    ),
+    "edac-seed": (
+        dict(scheme="edac", form="seed"),
+        [("monaghan_pressure", {}), ("morris_viscosity", "nu"), ("edac_diffusion_seed", "nu_edac")],
+        [("edac_divergence", "c0")],
+    ),
+}
+
+
+@pytest.mark.parametrize("variant", sorted(SCHEME_TERMS))
+@pytest.mark.parametrize("case", CASES)
+def test_edac_rates_are_the_sum_of_their_terms(variant, case):
+    opts, terms, more = SCHEME_TERMS[variant]
+    sim = prepared(case, **opts)
+    P, f, dim = sim.params, sim.scene.fluid, sim.scene.dim
+    g = list(P["g"])
+    sim.system.edac_rates(sim.scheme.rate_params())
+    whole = {c: f[c].copy() for c in ("au", "av", "ap")}
+    parts = {c: np.zeros(len(f)) for c in whole}
+    mags = {c: np.zeros(len(f)) for c in whole}
+    for name, arg in terms + more:
+        params = {arg: P[arg]} if isinstance(arg, str) else arg
+        _core.run_term(sim.system, name, params, P["eta2"], g)
+        cols = ("ap",) if name.startswith("edac_d") else ("au", "av")[:dim]
+        for a, c in enumerate(cols):
+            v = f[c] - (g[a] if c != "ap" else 0.0)
+            parts[c] += v
+            mags[c] += np.abs(v)
+    for c in whole:
+        body = g[("au", "av").index(c)] if c != "ap" else 0.0
+        check(whole[c], parts[c] + body, mags[c] + abs(body), f"{variant}: {c}", rtol=1e-13)
+
+
+# -- the parameter classes ---------------------------------------------------------------------
+@pytest.mark.parametrize("cls", ["EdacParams", "TvParams", "WcsphParams"])
+def test_params_are_built_from_keywords_and_checked(cls):
+    P = getattr(_core, cls)
+    p = P(c0=12.5, g=[0.0, -1.0])
+    assert p.c0 == 12.5 and p.g == [0.0, -1.0] and p.eta2 is None
+    assert repr(p).startswith(f"{cls}(") and "c0=12.5" in repr(p) and "eta2=None" in repr(p)
+    with pytest.raises(TypeError, match=f"{cls}: unknown parameter 'c_0'"):
+        P(c_0=1.0)
+    with pytest.raises(TypeError):
+        P(10.0)  # keywords only
+    with pytest.raises(ValueError, match="c0 must be a finite number > 0"):
+        P(c0=-1.0)
+    with pytest.raises(ValueError, match="eta2"):
+        P(eta2=0.0)
+    with pytest.raises(TypeError, match="c0 cannot take the value 'fast'"):
+        P(c0="fast")
+
+
+def test_stage_refuses_a_body_force_of_the_wrong_dimension():
+    sim = prepared("poiseuille", "edac")
+    p = sim.scheme.rate_params()
+    p.g = [0.0, 0.0, 1.0]
+    with pytest.raises(ValueError, match="g has 3 components, the system is 2D"):
+        sim.system.edac_rates(p)
+
+
+def test_wcsph_eta2_defaults_to_a_hundredth_of_h_squared():
+    out = []
+    for eta2 in (None, "explicit"):
+        sim = prepared("poiseuille", "wcsph")
+        p = sim.scheme.rate_params()
+        p.eta2 = 0.01 * sim.params["h"] ** 2 if eta2 else None
+        _core.wcsph_rates(sim.system, p)
+        out.append(sim.scene.fluid["au"].copy())
+    np.testing.assert_array_equal(out[0], out[1])
+    with pytest.raises(ValueError, match="tensile correction needs dx > 0"):
+        _core.WcsphParams(tensile=True)
