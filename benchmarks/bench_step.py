@@ -6,8 +6,18 @@ The fluid is re-sorted by cell every 25 steps, as the simulation loop does. With
 stages of one step are also timed one by one (median over the timed steps).
 
     python benchmarks/bench_step.py [--nx 50 100 200] [--threads 1 2] [--stages] [--json out.json]
+    python benchmarks/bench_step.py --scheme edac wcsph [--nx 100] [--threads 1]
+    python benchmarks/bench_step.py --baseline OTHER/python [--scheme ...] [--rounds 5]
     python benchmarks/bench_step.py --overhead [--nx 100]
     python benchmarks/bench_step.py --scaling [--nx 100 316 1000] [--rounds 9] [--work 4e6] [--pysph /usr/bin/python3]
+
+``--scheme`` picks the schemes timed (default edac-tv), each on its case: edac and wcsph on the
+dam break (walls and a free surface; its nx scaled so that N is about that of Taylor-Green at
+--nx), edac-tv and tvf on Taylor-Green. ``--baseline`` times two builds side by side: per round
+and scheme, one process with the package at PYTHONPATH=OTHER and one with this one (order
+alternated every round, so that a drift of the machine falls on both), each the median of its
+timed blocks; reported per scheme, the median ratio of this build's seconds per step over the
+other's and its range over the rounds.
 
 ``--scaling`` measures the 2-thread speed-up the way a user meets it, each thread count in a
 process of its own (switching the count inside one process can leave the second thread badly
@@ -42,10 +52,22 @@ import suite  # benchmarks/suite.py, beside this script: its PySPH helpers
 import edacsph
 from edacsph import cases
 
+# scheme -> the case it is timed on
+SCHEME_CASES = {
+    "edac": "dam_break",
+    "edac-tv": "taylor_green",
+    "tvf": "taylor_green",
+    "wcsph": "dam_break",
+}
 
-def make_sim(nx: int) -> edacsph.Simulation:
-    scene = cases.get("taylor_green").make(nx=nx)
-    return edacsph.Simulation(scene, "edac-tv", tf=2.0)
+
+def make_sim(nx: int, scheme: str = "edac-tv") -> edacsph.Simulation:
+    """``scheme`` on its case (SCHEME_CASES) with about nx^2 fluid particles (the dam break's
+    water column is twice as high as wide)."""
+    case = SCHEME_CASES[scheme]
+    n = nx if case == "taylor_green" else max(4, round(nx / 2**0.5))
+    scene = cases.get(case).make(nx=n)
+    return edacsph.Simulation(scene, scheme, tf=1e9)
 
 
 def steps_for(n: int, target: float) -> int:
@@ -63,10 +85,8 @@ def time_steps(sim: edacsph.Simulation, nsteps: int, k0: int) -> float:
 
 def tv_rates_call(sim: edacsph.Simulation) -> Callable[[], None]:
     """The edac-tv rates stage of ``sim``, as its scheme's evaluate() calls it."""
-    s, p = sim.system, sim.scheme.p
-    return lambda: s.tv_rates(
-        p["c0"], p["nu"], p["nu_edac"], p["eta2"], p["pb"], True, True, p["g"]
-    )
+    s, params = sim.system, sim.scheme.rate_params()
+    return lambda: s.tv_rates(params)
 
 
 def time_stages(sim: edacsph.Simulation, nsteps: int) -> dict[str, float]:
@@ -218,6 +238,74 @@ def _worker(nx: int, threads: int, work: float) -> dict[str, float | None]:
     )
 
 
+def _step_worker(scheme: str, nx: int, threads: int, work: float, blocks: int) -> dict[str, float]:
+    """One process of --baseline: median seconds per step of ``scheme`` (warm-up first). Uses
+    only what every build of the package has (Simulation, Scheme.step)."""
+    edacsph.set_threads(threads)
+    sim = make_sim(nx, scheme)
+    n = len(sim.scene.fluid)
+    nsteps = steps_for(n, work)
+    time_steps(sim, max(2, nsteps // 3), 1)
+    k = 1 + max(2, nsteps // 3)
+    out = []
+    for _ in range(blocks):
+        out.append(time_steps(sim, nsteps, k) / nsteps)
+        k += nsteps
+    return dict(step=float(np.median(out)), n=n)
+
+
+def compare_builds(
+    baseline: str, schemes: list[str], nx: int, threads: int, rounds: int, work: float, blocks: int
+) -> list[dict]:
+    """Seconds per step of this build over the build at PYTHONPATH=baseline, per scheme: one
+    process each per round, in alternating order (A B, B A, ...)."""
+    here = os.environ.get("PYTHONPATH", "")
+    print(
+        f"{'scheme':>8} {'N':>7} {'ratio (median)':>14} {'range':>15}   (this build / baseline, {rounds} rounds)"
+    )
+    rows = []
+    for scheme in schemes:
+        ratios, mine, base, n = [], [], [], 0
+        for r in range(rounds):
+            order = (here, baseline) if r % 2 == 0 else (baseline, here)
+            t = {}
+            for path in order:
+                env = dict(os.environ, PYTHONPATH=path, OMP_NUM_THREADS=str(threads))
+                cmd = [
+                    sys.executable,
+                    __file__,
+                    "--step-worker",
+                    scheme,
+                    str(nx),
+                    str(threads),
+                    str(work),
+                ]
+                cmd += [str(blocks)]
+                res = subprocess.run(cmd, capture_output=True, text=True, env=env)
+                if res.returncode != 0:
+                    raise RuntimeError(f"worker failed ({path}): {res.stderr.strip()[-300:]}")
+                out = json.loads(res.stdout.strip().splitlines()[-1])
+                t[path], n = out["step"], out["n"]
+            mine.append(t[here])
+            base.append(t[baseline])
+            ratios.append(t[here] / t[baseline])
+        med = float(np.median(ratios))
+        print(f"{scheme:>8} {n:>7} {med:>14.3f} {min(ratios):>7.3f}-{max(ratios):.3f}")
+        rows.append(
+            dict(
+                scheme=scheme,
+                case=SCHEME_CASES[scheme],
+                n=n,
+                threads=threads,
+                ratio_median=med,
+                ratios=ratios,
+                seconds_per_step=mine,
+                baseline_seconds_per_step=base,
+            )
+        )
+    return rows
+
+
 def _spawn(nx: int, threads: int, work: float) -> subprocess.Popen:
     cmd = [sys.executable, __file__, "--worker", str(nx), str(threads), str(work)]
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
@@ -365,8 +453,35 @@ def main() -> None:
         metavar="PYTHON",
         help="with --scaling: also PySPH's 2-thread speed-up, run by this interpreter",
     )
+    ap.add_argument(
+        "--scheme",
+        nargs="+",
+        default=None,
+        choices=sorted(SCHEME_CASES),
+        help="schemes to time, each on its case (default: edac-tv; with --baseline: all)",
+    )
+    ap.add_argument(
+        "--baseline",
+        metavar="PYTHONPATH",
+        help="time this build against the package found at PYTHONPATH, side by side",
+    )
     ap.add_argument("--worker", nargs=3, help=argparse.SUPPRESS)  # one --scaling process
+    ap.add_argument("--step-worker", nargs=5, help=argparse.SUPPRESS)  # one --baseline process
     args = ap.parse_args()
+    if args.step_worker:
+        scheme, nx, threads, work, blocks = args.step_worker
+        print(json.dumps(_step_worker(scheme, int(nx), int(threads), float(work), int(blocks))))
+        return
+    if args.baseline:
+        schemes = args.scheme or sorted(SCHEME_CASES)
+        print(f"edacsph {edacsph.__version__} against {args.baseline}")
+        rows = compare_builds(
+            args.baseline, schemes, args.nx[0], args.threads[0], args.rounds, args.work, args.blocks
+        )
+        if args.json:
+            with open(args.json, "w") as fh:
+                json.dump(dict(baseline=args.baseline, comparison=rows), fh, indent=1)
+        return
     if args.worker:
         nx, threads, work = args.worker
         print(json.dumps(_worker(int(nx), int(threads), float(work))))
@@ -386,12 +501,24 @@ def main() -> None:
         return
 
     rows = []
+    schemes = args.scheme or ["edac-tv"]
     print(f"edacsph {edacsph.__version__}  openmp={edacsph.have_openmp()}  {platform.machine()}")
-    print("Taylor-Green, edac-tv, quintic, h = dx")
+    for scheme in schemes:
+        print(f"{SCHEME_CASES[scheme]}, {scheme}, the case's defaults")
+        rows += _table(args, scheme)
+    if args.json:
+        name = schemes[0] if len(schemes) == 1 else schemes
+        with open(args.json, "w") as fh:
+            json.dump(dict(case=SCHEME_CASES[schemes[0]], scheme=name, rows=rows), fh, indent=1)
+
+
+def _table(args: argparse.Namespace, scheme: str) -> list[dict]:
+    """The per-(nx, threads) table of one scheme, and its thread scaling."""
+    rows = []
     head = f"{'nx':>5} {'N':>8} {'threads':>7} {'steps/blk':>9} {'ms/step':>9} {'ns/p-step':>10} {'Mp-steps/s':>10}"
     print(head)
     for nx in args.nx:
-        sim = make_sim(nx)
+        sim = make_sim(nx, scheme)
         n = len(sim.scene.fluid)
         nsteps = steps_for(n, args.work)
         k = 1
@@ -405,6 +532,7 @@ def main() -> None:
                 k += nsteps
             t = float(np.median(blocks))
             row = dict(
+                scheme=scheme,
                 nx=nx,
                 n=n,
                 threads=threads,
@@ -414,7 +542,7 @@ def main() -> None:
                 mparticle_steps_per_s=n / t / 1e6,
                 block_seconds_per_step=blocks,
             )
-            if args.stages:
+            if args.stages and scheme == "edac-tv":
                 row["stages_seconds"] = time_stages(sim, max(5, nsteps))
             rows.append(row)
             print(
@@ -436,9 +564,7 @@ def main() -> None:
             f"{sel[args.threads[0]]['n']:>8} "
             + " ".join(f"{base / sel[t]['seconds_per_step']:>9.2f}" for t in args.threads)
         )
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(dict(case="taylor_green", scheme="edac-tv", rows=rows), fh, indent=1)
+    return rows
 
 
 if __name__ == "__main__":

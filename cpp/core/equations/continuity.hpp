@@ -29,12 +29,8 @@ struct Continuity {
   static constexpr unsigned kOutputs = out::kDensityRate, kFactors = 0u;
   static constexpr bool kWallSources = true;
 
-  template <int D>
-  NoState begin(const Dest<D>&, const RowContext<D>&) const {
-    return {};
-  }
   template <class Q>
-  void pair(const Q& q, const NoState&, Entry& e) const {
+  void pair(const Q& q, Entry& e) const {
     e.arho += eq::continuity(q.mj(), q.du_dot_g());
   }
 };
@@ -46,12 +42,8 @@ struct DensityDiffusion {
   static constexpr bool kWallSources = true;
   double two_dhc = 0.0;
 
-  template <int D>
-  NoState begin(const Dest<D>&, const RowContext<D>&) const {
-    return {};
-  }
   template <class Q>
-  void pair(const Q& q, const NoState&, Entry& e) const {
+  void pair(const Q& q, Entry& e) const {
     e.arho += eq::density_diffusion(two_dhc, q.d.rho - q.rhoj(), q.Fij, q.ir2, q.s.m_rho[q.j]);
   }
 };

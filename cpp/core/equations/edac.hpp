@@ -57,12 +57,8 @@ struct EdacDiffusionSeed {
   static constexpr bool kWallSources = true;
   double nu_edac = 0.0;
 
-  template <int D>
-  NoState begin(const Dest<D>&, const RowContext<D>&) const {
-    return {};
-  }
   template <class Q>
-  void pair(const Q& q, const NoState&, Entry& e) const {
+  void pair(const Q& q, Entry& e) const {
     e.ap += eq::edac_diffusion_seed(q.s.m_rho[q.j], nu_edac, q.d.p - q.pj(), q.Fij, q.ir2);
   }
 };

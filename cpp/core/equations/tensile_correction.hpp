@@ -31,12 +31,8 @@ struct TensileCorrection {
   static constexpr bool kWallSources = true;
   double inv_wdx = 0.0;
 
-  template <int D>
-  NoState begin(const Dest<D>&, const RowContext<D>&) const {
-    return {};
-  }
   template <class Q>
-  void pair(const Q& q, const NoState&, Entry& e) const {
+  void pair(const Q& q, Entry& e) const {
     e.s += eq::tensile_correction(q.mj(), q.d.R, q.s.R[q.j], q.kern.W(q.r) * inv_wdx);
   }
 };

@@ -38,12 +38,8 @@ struct BackgroundPressure {
   static constexpr bool kWallSources = true;
   double pb = 0.0;
 
-  template <int D>
-  NoState begin(const Dest<D>&, const RowContext<D>&) const {
-    return {};
-  }
   template <class Q>
-  void pair(const Q& q, const NoState&, Entry& e) const {
+  void pair(const Q& q, Entry& e) const {
     e.b += eq::background_pressure(pb, q.volume_factor());
   }
 };

@@ -30,12 +30,8 @@ struct MorrisViscosity {
   static constexpr bool kWallSources = true;
   double nu = 0.0;
 
-  template <int D>
-  NoState begin(const Dest<D>&, const RowContext<D>&) const {
-    return {};
-  }
   template <class Q>
-  void pair(const Q& q, const NoState&, Entry& e) const {
+  void pair(const Q& q, Entry& e) const {
     e.v += eq::morris_viscosity(q.mj(), nu, q.d.rho, q.rhoj(), q.d.inv_rho, q.s.inv_rho[q.j], q.Fij, q.ir2);
   }
 };

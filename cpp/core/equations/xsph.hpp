@@ -22,12 +22,8 @@ struct Xsph {
   static constexpr bool kWallSources = false;
   double eps = 0.0;
 
-  template <int D>
-  NoState begin(const Dest<D>&, const RowContext<D>&) const {
-    return {};
-  }
   template <class Q>
-  void pair(const Q& q, const NoState&, Entry& e) const {
+  void pair(const Q& q, Entry& e) const {
     e.x += eq::xsph_factor(eps, q.mj(), q.kern.W(q.r), 2.0 * q.inv_rho_sum());
   }
 };

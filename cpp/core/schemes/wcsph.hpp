@@ -89,12 +89,13 @@ void wcsph_rates(System<D>& sys, const K& kern, const WcsphParams& P) {
   const double h = sys.h();
   const RateSetup<D> setup{eta2_or_default(P.eta2, h), body_force<D>("WcsphParams", P.g)};
   wcsph_state(sys, kern, P, setup.g);
+  const double inv_wdx = P.tensile ? 1.0 / kern.W(P.dx) : 0.0;
   const auto head = std::make_tuple(Continuity{}, DensityDiffusion{2.0 * P.delta * h * P.c0}, MonaghanPressure{},
                                     ArtificialViscosity<true>{P.alpha, P.beta, h, 0.0});
   with_flags(
       [&](auto tensile, auto xsph) {
         run_terms(sys, kern, setup,
-                  std::tuple_cat(head, term_if<decltype(tensile)::value>(TensileCorrection{1.0 / kern.W(P.dx)}),
+                  std::tuple_cat(head, term_if<decltype(tensile)::value>(TensileCorrection{inv_wdx}),
                                  std::make_tuple(MorrisViscosity{P.nu}), term_if<decltype(xsph)::value>(Xsph{P.xsph})));
       },
       P.tensile, P.xsph != 0.0);
@@ -106,7 +107,7 @@ template <int D>
 void xsph_advect(System<D>& sys, double s) {
   auto& f = sys.fluid();
   const auto x = f.positions();
-  const auto du = cols<D>(f, RateNames<D>::xsph);
+  const auto du = cols<D>(f, Names<D>::xsph);
   for_each_particle(f.size(), [&](std::size_t i) {
     for (int a = 0; a < D; ++a) x[a][i] += s * du[a][i];
   });

@@ -93,8 +93,8 @@ inline void for_each_pair(const Box<D>& box, const NeighborList& nl, std::size_t
 
 // A row-wise loop (row_simd) runs over its row rounded up to a whole number of these entries, the
 // padding repeating the row's last source, so that every entry is computed by the vector code and
-// none by the compiler's scalar remainder loop (5 % fewer samples in tv_rates, Taylor-Green
-// nx = 100); the sums (LaneSums) then take whole blocks too. Eight: one 512-bit vector of doubles
+// none by the compiler's slower scalar remainder loop; the sums (LaneSums) then take whole blocks
+// too. Eight: one 512-bit vector of doubles
 // (two 256-bit ones elsewhere). A constant of the source, not of the target, because it fixes the
 // order of the sums: every build sums in the same order.
 constexpr std::size_t kRowLanes = 8;

@@ -1,12 +1,12 @@
 // What a pair term is, as the rate driver (rate_driver.hpp) runs it.
 //
 // A term is a small struct: its parameters, the per-particle factors it reads (kFactors), the
-// contributions it adds (kOutputs), whether it acts on wall sources too (kWallSources), and two
-// functions:
-//   auto begin(const Dest<D>& d, const RowContext<D>& c) const
-//       once per destination: the destination's own values the term needs (its State);
-//   template <class Q> void pair(const Q& q, const State& st, Entry& e) const
-//       once per entry of the destination's rows: adds to the fields of e it declared.
+// contributions it adds (kOutputs), whether it acts on wall sources too (kWallSources), and
+//   template <class Q> void pair(const Q& q, [const State& st,] Entry& e) const
+//       once per entry of the destination's rows: adds to the fields of e it declared;
+//   auto begin(const Dest<D>& d, const RowContext<D>& c) const        (optional)
+//       once per destination: the destination's own values the term needs (its State, passed
+//       to pair as st), or a per-destination set-up such as an average over the rows.
 // q is a PairView: the pair's geometry, the source j and the destination, with Q::fluid telling a
 // fluid source from a wall one at compile time.
 //
@@ -23,6 +23,8 @@
 
 #include <array>
 #include <cstddef>
+#include <type_traits>
+#include <utility>
 
 #include "../equations/interparticle.hpp"
 #include "pair_loop.hpp"
@@ -112,7 +114,34 @@ struct PairView {
   double volume_factor() const { return eq::ipa_volume_factor(d.V2, s.V2[j], d.inv_m); }
 };
 
-// A term's State when it needs no destination values.
+// The State of a term without begin().
 struct NoState {};
+
+namespace detail {
+template <class T, class D, class C, class = void>
+struct HasBegin : std::false_type {};
+template <class T, class D, class C>
+struct HasBegin<
+    T, D, C, std::void_t<decltype(std::declval<const T&>().begin(std::declval<const D&>(), std::declval<const C&>()))>>
+    : std::true_type {};
+}  // namespace detail
+
+// A term's State for destination d: its begin(d, c), or NoState.
+template <class T, int D>
+auto begin_term(const T& t, const Dest<D>& d, const RowContext<D>& c) {
+  if constexpr (detail::HasBegin<T, Dest<D>, RowContext<D>>::value)
+    return t.begin(d, c);
+  else
+    return NoState{};
+}
+
+// A term's pair function, with its State when it has one.
+template <class T, class Q, class S>
+EDACSPH_INLINE inline void pair_term(const T& t, const Q& q, const S& st, Entry& e) {
+  if constexpr (std::is_same_v<S, NoState>)
+    t.pair(q, e);
+  else
+    t.pair(q, st, e);
+}
 
 }  // namespace edacsph

@@ -26,13 +26,6 @@
 
 namespace edacsph {
 
-template <int D>
-struct RateNames {
-  static constexpr std::array<const char*, 3> transport{"auhat", "avhat", "awhat"};
-  static constexpr std::array<const char*, 3> uhat{"uhat", "vhat", "what"};
-  static constexpr std::array<const char*, 3> xsph{"u_xsph", "v_xsph", "w_xsph"};
-};
-
 // What the driver takes besides the terms: the regulariser of 1/(r^2 + eta2) and the body force.
 template <int D>
 struct RateSetup {
@@ -98,7 +91,7 @@ Source<D> source_of(const ParticleArray<D>& a, bool fluid, const FactorColumns<D
   s.u = cols<D>(a, PA::velocity_names);
   s.uv = fluid ? s.u : cols<D>(a, Names<D>::ghost);
   if constexpr ((F & factor::kUhat) != 0)
-    if (fluid) s.uhat = cols<D>(a, RateNames<D>::uhat);
+    if (fluid) s.uhat = cols<D>(a, Names<D>::uhat);
   s.inv_rho = c.ir;
   s.m_rho = c.mr;
   s.p_rho2 = c.pr;
@@ -110,7 +103,7 @@ Source<D> source_of(const ParticleArray<D>& a, bool fluid, const FactorColumns<D
 // One term's pair function, for the sources it acts on.
 template <class T, class Q, class S>
 EDACSPH_INLINE inline void apply_term(const T& term, const Q& q, const S& st, Entry& e) {
-  if constexpr (Q::fluid || T::kWallSources) term.pair(q, st, e);
+  if constexpr (Q::fluid || T::kWallSources) pair_term(term, q, st, e);
 }
 
 // Evaluate every term for one entry and write the entry's assembled contributions at t.
@@ -182,8 +175,8 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
   std::array<double*, D> au{}, ah{}, dx{};
   double *ap = nullptr, *arho = nullptr;
   if constexpr (L::mom) au = mcols<D>(f, Names<D>::acc);
-  if constexpr (L::tr) ah = mcols<D>(f, RateNames<D>::transport);
-  if constexpr (L::xs) dx = mcols<D>(f, RateNames<D>::xsph);
+  if constexpr (L::tr) ah = mcols<D>(f, Names<D>::transport);
+  if constexpr (L::xs) dx = mcols<D>(f, Names<D>::xsph);
   if constexpr (L::ap) ap = f.data("ap");
   if constexpr (L::arho) arho = f.data("arho");
   const std::array<double, D> g = [&] {
@@ -242,7 +235,7 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
         if constexpr ((FAC & factor::kTensileR) != 0) d.R = sf.R[i];
         if constexpr ((FAC & factor::kSoundSpeed) != 0) d.c = sf.cs[i];
         const RowContext<D> ctx{sf, sw, rf, rw, F[L::n - 1]};
-        const auto st = std::apply([&](const auto&... t) { return std::make_tuple(t.begin(d, ctx)...); }, terms);
+        const auto st = std::apply([&](const auto&... t) { return std::make_tuple(begin_term(t, d, ctx)...); }, terms);
 
         LaneSums<L::n> sums;
         row_simd(box, rf, xi, xf,

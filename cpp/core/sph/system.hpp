@@ -26,6 +26,9 @@ struct Names {
   static constexpr std::array<const char*, 3> ghost{"ug", "vg", "wg"};
   static constexpr std::array<const char*, 3> x0{"x0", "y0", "z0"};
   static constexpr std::array<const char*, 3> u0{"u0", "v0", "w0"};
+  static constexpr std::array<const char*, 3> uhat{"uhat", "vhat", "what"};          // transport velocity
+  static constexpr std::array<const char*, 3> transport{"auhat", "avhat", "awhat"};  // its acceleration
+  static constexpr std::array<const char*, 3> xsph{"u_xsph", "v_xsph", "w_xsph"};    // XSPH correction
 };
 
 template <int D>
@@ -75,9 +78,8 @@ class System {
   }
 
   // The same, called by every thread of an enclosing region: a barrier first (the positions may
-  // have just been written by other threads), no barrier after. Scalar loops, as before: almost
-  // no particle needs wrapping, and a vectorised loop would evaluate the wrap's fmod branch for
-  // every lane (it timed slower in omp_timeline.py).
+  // have just been written by other threads), no barrier after. Scalar loops: almost no particle
+  // needs wrapping, and a vectorised loop would evaluate the wrap's fmod branch for every lane.
   void wrap_fluid_in_region() {
     auto x = fluid_->positions();
     const auto n = static_cast<std::int64_t>(fluid_->size());
