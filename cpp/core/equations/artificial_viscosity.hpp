@@ -37,7 +37,7 @@ struct ArtificialViscosity {
   double alpha = 0.0, beta = 0.0, h = 0.0, c0 = 0.0;
 
   template <class Q>
-  void pair(const Q& q, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, Entry& e) const {
     const double uxd = q.du_dot_x();
     const double cbar = PER_PARTICLE_C ? 0.5 * (q.d.c + q.s.cs[q.j]) : c0;
     e.s += eq::monaghan_av(q.mj(), alpha, beta, cbar, eq::monaghan_av_mu(h, uxd, q.ir2), 2.0 * q.inv_rho_sum(), uxd);

@@ -30,7 +30,7 @@ struct Continuity {
   static constexpr bool kWallSources = true;
 
   template <class Q>
-  void pair(const Q& q, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, Entry& e) const {
     e.arho += eq::continuity(q.mj(), q.du_dot_g());
   }
 };
@@ -43,7 +43,7 @@ struct DensityDiffusion {
   double two_dhc = 0.0;
 
   template <class Q>
-  void pair(const Q& q, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, Entry& e) const {
     e.arho += eq::density_diffusion(two_dhc, q.d.rho - q.rhoj(), q.Fij, q.ir2, q.s.m_rho[q.j]);
   }
 };

@@ -41,12 +41,12 @@ struct EdacDivergence {
     double rhoi_c2;
   };
   template <int D>
-  State begin(const Dest<D>& d, const RowContext<D>&) const {
+  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>&) const {
     const double c2 = c0 * c0;
     return {d.rho * c2};
   }
   template <class Q>
-  void pair(const Q& q, const State& st, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
     e.ap += eq::edac_divergence(st.rhoi_c2, q.s.m_rho[q.j], q.du_dot_g());
   }
 };
@@ -58,7 +58,7 @@ struct EdacDiffusionSeed {
   double nu_edac = 0.0;
 
   template <class Q>
-  void pair(const Q& q, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, Entry& e) const {
     e.ap += eq::edac_diffusion_seed(q.s.m_rho[q.j], nu_edac, q.d.p - q.pj(), q.Fij, q.ir2);
   }
 };
@@ -73,11 +73,11 @@ struct EdacDiffusionIpa {
     double two_nue_rhoi;
   };
   template <int D>
-  State begin(const Dest<D>& d, const RowContext<D>&) const {
+  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>&) const {
     return {2.0 * nu_edac * d.rho};
   }
   template <class Q>
-  void pair(const Q& q, const State& st, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
     const double rr = q.rhoj() * q.inv_rho_sum();  // rho_j/(rho_i + rho_j)
     e.ap += eq::edac_diffusion_ipa(q.volume_factor(), eq::ipa_coefficient(st.two_nue_rhoi, rr), q.d.p - q.pj(), q.Fij,
                                    q.ir2);

@@ -54,12 +54,12 @@ struct MonaghanPressure {
     double pr, pr_wall;  // p_i/rho_i^2 against fluid and wall sources
   };
   template <int D>
-  State begin(const Dest<D>& d, const RowContext<D>&) const {
+  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>&) const {
     if (!wall_pushes_only) return {d.p_rho2, d.p_rho2};
     return {d.p_rho2, std::max(d.p, 0.0) * d.inv_rho * d.inv_rho};
   }
   template <class Q>
-  void pair(const Q& q, const State& st, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
     e.s += eq::monaghan_pressure(q.mj(), Q::fluid ? st.pr : st.pr_wall, q.s.p_rho2[q.j]);
   }
 };
@@ -79,14 +79,14 @@ struct IpaPressureTerm {
     double pi, pi_wall, pa;
   };
   template <int D>
-  State begin(const Dest<D>& d, const RowContext<D>& c) const {
+  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>& c) const {
     double pa = 0.0;
     if constexpr (SHIFT) pa = pavg[d.i] = average_pressure_of(c.rf, c.rw, c.fluid.p, c.wall.p, c.buf);
     const double pw = wall_pushes_only ? std::max(d.p, 0.0) : d.p;
     return {SHIFT ? d.p - pa : d.p, SHIFT ? pw - pa : pw, pa};
   }
   template <class Q>
-  void pair(const Q& q, const State& st, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
     const double pj = SHIFT ? q.pj() - st.pa : q.pj();
     e.s += eq::ipa_pressure(q.volume_factor(), Q::fluid ? st.pi : st.pi_wall, q.d.rho, pj, q.rhoj(), q.inv_rho_sum());
   }

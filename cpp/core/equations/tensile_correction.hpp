@@ -32,7 +32,7 @@ struct TensileCorrection {
   double inv_wdx = 0.0;
 
   template <class Q>
-  void pair(const Q& q, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, Entry& e) const {
     e.s += eq::tensile_correction(q.mj(), q.d.R, q.s.R[q.j], q.kern.W(q.r) * inv_wdx);
   }
 };

@@ -39,7 +39,7 @@ struct BackgroundPressure {
   double pb = 0.0;
 
   template <class Q>
-  void pair(const Q& q, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, Entry& e) const {
     e.b += eq::background_pressure(pb, q.volume_factor());
   }
 };
@@ -56,14 +56,14 @@ struct ArtificialStress {
     double A00, A01, A02, A10, A11, A12, A20, A21, A22;
   };
   template <int D>
-  State begin(const Dest<D>& d, const RowContext<D>& c) const {
+  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>& c) const {
     const std::size_t i = d.i;
     const double ru0 = d.rho * d.u0, ru1 = d.rho * d.u1, ru2 = d.rho * d.u2;
     const double w0 = c.fluid.uhat[0][i] - d.u0, w1 = c.fluid.uhat[1][i] - d.u1, w2 = c.fluid.uhat[D - 1][i] - d.u2;
     return {ru0 * w0, ru0 * w1, ru0 * w2, ru1 * w0, ru1 * w1, ru1 * w2, ru2 * w0, ru2 * w1, ru2 * w2};
   }
   template <class Q>
-  void pair(const Q& q, const State& A, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, const State& A, Entry& e) const {
     constexpr int D = Q::dim;
     const std::size_t j = q.j;
     const double Xm = q.volume_factor(), rhoj = q.rhoj();

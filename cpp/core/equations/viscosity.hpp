@@ -31,7 +31,7 @@ struct MorrisViscosity {
   double nu = 0.0;
 
   template <class Q>
-  void pair(const Q& q, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, Entry& e) const {
     e.v += eq::morris_viscosity(q.mj(), nu, q.d.rho, q.rhoj(), q.d.inv_rho, q.s.inv_rho[q.j], q.Fij, q.ir2);
   }
 };
@@ -47,11 +47,11 @@ struct IpaViscosity {
     double two_nu_rhoi;
   };
   template <int D>
-  State begin(const Dest<D>& d, const RowContext<D>&) const {
+  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>&) const {
     return {2.0 * nu * d.rho};
   }
   template <class Q>
-  void pair(const Q& q, const State& st, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
     const double rr = q.rhoj() * q.inv_rho_sum();  // rho_j/(rho_i + rho_j)
     e.v += eq::ipa_viscosity(q.volume_factor(), eq::ipa_coefficient(st.two_nu_rhoi, rr), q.Fij, q.ir2);
   }

@@ -23,7 +23,7 @@ struct Xsph {
   double eps = 0.0;
 
   template <class Q>
-  void pair(const Q& q, Entry& e) const {
+  EDACSPH_INLINE void pair(const Q& q, Entry& e) const {
     e.x += eq::xsph_factor(eps, q.mj(), q.kern.W(q.r), 2.0 * q.inv_rho_sum());
   }
 };

@@ -102,16 +102,16 @@ struct PairView {
   std::size_t j;
   double x0, x1, x2, r2, r, Fr, Fij, g0, g1, g2, ir2, du0, du1, du2, dv0, dv1, dv2;
 
-  double mj() const { return s.m[j]; }
-  double rhoj() const { return s.rho[j]; }
-  double pj() const { return s.p[j]; }
+  EDACSPH_INLINE double mj() const { return s.m[j]; }
+  EDACSPH_INLINE double rhoj() const { return s.rho[j]; }
+  EDACSPH_INLINE double pj() const { return s.p[j]; }
   // 1/(rho_i + rho_j)
-  double inv_rho_sum() const { return 1.0 / (d.rho + s.rho[j]); }
+  EDACSPH_INLINE double inv_rho_sum() const { return 1.0 / (d.rho + s.rho[j]); }
   // u_ij . grad_i W_ij and u_ij . x_ij
-  double du_dot_g() const { return D == 3 ? du0 * g0 + du1 * g1 + du2 * g2 : du0 * g0 + du1 * g1; }
-  double du_dot_x() const { return D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1; }
+  EDACSPH_INLINE double du_dot_g() const { return D == 3 ? du0 * g0 + du1 * g1 + du2 * g2 : du0 * g0 + du1 * g1; }
+  EDACSPH_INLINE double du_dot_x() const { return D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1; }
   // X_ij = (V_i^2 + V_j^2)/m_i of the number-density terms (equations/interparticle.hpp)
-  double volume_factor() const { return eq::ipa_volume_factor(d.V2, s.V2[j], d.inv_m); }
+  EDACSPH_INLINE double volume_factor() const { return eq::ipa_volume_factor(d.V2, s.V2[j], d.inv_m); }
 };
 
 // The State of a term without begin().
@@ -128,7 +128,7 @@ struct HasBegin<
 
 // A term's State for destination d: its begin(d, c), or NoState.
 template <class T, int D>
-auto begin_term(const T& t, const Dest<D>& d, const RowContext<D>& c) {
+EDACSPH_INLINE auto begin_term(const T& t, const Dest<D>& d, const RowContext<D>& c) {
   if constexpr (detail::HasBegin<T, Dest<D>, RowContext<D>>::value)
     return t.begin(d, c);
   else
