@@ -69,18 +69,13 @@ struct EdacDiffusionIpa {
   static constexpr bool kWallSources = true;
   double nu_edac = 0.0;
 
-  struct State {
-    double two_nue_rhoi;
-  };
   template <int D>
-  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>&) const {
-    return {2.0 * nu_edac * d.rho};
+  EDACSPH_INLINE TwoKRho begin(const Dest<D>& d, const RowContext<D>&) const {
+    return two_k_rho(nu_edac, d);
   }
   template <class Q>
-  EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
-    const double rr = q.rhoj() * q.inv_rho_sum();  // rho_j/(rho_i + rho_j)
-    e.ap += eq::edac_diffusion_ipa(q.volume_factor(), eq::ipa_coefficient(st.two_nue_rhoi, rr), q.d.p - q.pj(), q.Fij,
-                                   q.ir2);
+  EDACSPH_INLINE void pair(const Q& q, const TwoKRho& st, Entry& e) const {
+    e.ap += eq::edac_diffusion_ipa(q.volume_factor(), q.ipa_average(st.v), q.d.p - q.pj(), q.Fij, q.ir2);
   }
 };
 

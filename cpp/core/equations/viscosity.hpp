@@ -43,17 +43,13 @@ struct IpaViscosity {
   static constexpr bool kWallSources = true;
   double nu = 0.0;
 
-  struct State {
-    double two_nu_rhoi;
-  };
   template <int D>
-  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>&) const {
-    return {2.0 * nu * d.rho};
+  EDACSPH_INLINE TwoKRho begin(const Dest<D>& d, const RowContext<D>&) const {
+    return two_k_rho(nu, d);
   }
   template <class Q>
-  EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
-    const double rr = q.rhoj() * q.inv_rho_sum();  // rho_j/(rho_i + rho_j)
-    e.v += eq::ipa_viscosity(q.volume_factor(), eq::ipa_coefficient(st.two_nu_rhoi, rr), q.Fij, q.ir2);
+  EDACSPH_INLINE void pair(const Q& q, const TwoKRho& st, Entry& e) const {
+    e.v += eq::ipa_viscosity(q.volume_factor(), q.ipa_average(st.v), q.Fij, q.ir2);
   }
 };
 

@@ -112,10 +112,23 @@ struct PairView {
   EDACSPH_INLINE double du_dot_x() const { return D == 3 ? du0 * x0 + du1 * x1 + du2 * x2 : du0 * x0 + du1 * x1; }
   // X_ij = (V_i^2 + V_j^2)/m_i of the number-density terms (equations/interparticle.hpp)
   EDACSPH_INLINE double volume_factor() const { return eq::ipa_volume_factor(d.V2, s.V2[j], d.inv_m); }
+  // the inter-particle average 2 k rho_i rho_j/(rho_i + rho_j) from 2 k rho_i (TwoKRho)
+  EDACSPH_INLINE double ipa_average(double two_k_rhoi) const {
+    return eq::ipa_coefficient(two_k_rhoi, s.rho[j] * inv_rho_sum());
+  }
 };
 
 // The State of a term without begin().
 struct NoState {};
+
+// The State of an inter-particle averaged coefficient k (viscosity, EDAC diffusion): 2 k rho_i.
+struct TwoKRho {
+  double v;
+};
+template <int D>
+EDACSPH_INLINE TwoKRho two_k_rho(double k, const Dest<D>& d) {
+  return {2.0 * k * d.rho};
+}
 
 namespace detail {
 template <class T, class D, class C, class = void>
