@@ -1,6 +1,7 @@
 // One pair term run alone through the rate driver, into the columns it adds to: for the tests of
-// each term against a direct evaluation of its formula (tests/unit/test_terms.py). Quintic kernel
-// only, to keep the build small (the kernels have tests of their own).
+// each term against a direct evaluation of its formula (tests/unit/test_terms.py). 2D and the
+// quintic kernel only, to keep the build small (the kernels and the 3D schemes have tests of
+// their own).
 #include <functional>
 #include <map>
 
