@@ -134,6 +134,49 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("memory_B_per_particle", "memory B/p"),
         ],
     ),
+    "wait_policy": (
+        "Waiting threads: 1 and 2 threads, spinning and sleeping (`wait_policy.py`)",
+        "Taylor-Green, edac-tv: particle-steps per second (millions) per OpenMP wait policy, each "
+        "configuration in its own process; `default` is a user's start, OMP_WAIT_POLICY unset "
+        "(import edacsph then sets PASSIVE).",
+        [
+            ("nx", "nx"),
+            ("threads", "threads"),
+            ("wait_policy", "wait policy"),
+            ("median_Mps", "median M/s"),
+            ("min_Mps", "min"),
+            ("max_Mps", "max"),
+        ],
+    ),
+    "guard_cost": (
+        "Cost of the blow-up guard (`guard_cost.py`)",
+        "The bounds check run after every step (its scan and kinetic-energy sum) against a step.",
+        [
+            ("scheme", "scheme"),
+            ("particles", "particles"),
+            ("threads", "threads"),
+            ("check_us", "check us"),
+            ("scan_us", "scan us"),
+            ("kinetic_energy_us", "kinetic energy us"),
+            ("step_ms", "step ms"),
+            ("share_percent", "share %"),
+        ],
+    ),
+    "memory_estimate": (
+        "Memory estimate against peak resident memory (`memory_estimate.py`)",
+        "The estimate a run is refused by (`edacsph/_memory.py`) against the measured peak RSS of "
+        "the run's process.",
+        [
+            ("scheme", "scheme"),
+            ("nx", "nx"),
+            ("particles", "particles"),
+            ("measured_MiB", "measured MiB"),
+            ("estimate_MiB", "estimate MiB"),
+            ("measured_B_per_particle", "measured B/p"),
+            ("estimate_B_per_particle", "estimate B/p"),
+            ("ratio", "estimate/measured"),
+        ],
+    ),
     "rate_bits": (
         "Carried-rate precision (`rate_bits.py`)",
         "Taylor-Green, an ensemble of runs whose lattices differ by a 1e-9 dx jiggle (the flow "
