@@ -43,6 +43,7 @@ def _number(kind: type, ok: Any, bad_text: str, bad_value: str) -> Any:
 _INF = float("inf")
 _positive_int = _number(int, lambda v: v >= 1, "a positive integer", "a positive integer")
 _nonneg_int = _number(int, lambda v: v >= 0, "a non-negative integer", "a non-negative integer")
+_rate_bits = _number(int, lambda v: 2 <= v <= 24, "an integer", "an integer in [2, 24]")
 _positive_float = _number(
     float, lambda v: 0 < v < _INF, "a positive number", "a positive finite number"
 )
@@ -80,16 +81,33 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
     run.add_argument("--threads", type=_positive_int, help="OpenMP threads")
     run.add_argument(
         "--fields",
-        help="comma-separated properties to write (positions always); "
-        "the snapshots are then not restartable",
+        help="comma-separated properties the output snapshots hold (positions always)",
     )
     run.add_argument(
-        "--float32", action="store_true", help="write single precision (smaller; not restartable)"
+        "--float32",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="output snapshots in single precision (default; --no-float32: float64 fields)",
+    )
+    run.add_argument(
+        "--checkpoint-every",
+        dest="checkpoint_every",
+        type=_nonneg_int,
+        default=10,
+        help="write a checkpoint (full state, restartable) every K output snapshots, and at the "
+        "end or when stopped; 0: only then (default 10)",
+    )
+    run.add_argument(
+        "--rate-bits",
+        dest="rate_bits",
+        type=_rate_bits,
+        help="round the carried rates to float32 of N significant bits (2-24) every step: "
+        "smaller checkpoints, another trajectory (default: float64, no rounding)",
     )
     run.add_argument(
         "--restart-file",
         dest="restart_file",
-        help="continue from this snapshot (same case; scheme and settings from it)",
+        help="continue from this checkpoint (same case; scheme and settings from it)",
     )
     run.add_argument(
         "--overwrite",
@@ -178,6 +196,9 @@ def _run(args: argparse.Namespace) -> int:
         quiet=args.quiet,
         output_fields=args.fields,
         output_float32=args.float32,
+        checkpoint_every=args.checkpoint_every,
+        single_precision_rates=args.rate_bits is not None,
+        rate_bits=16 if args.rate_bits is None else args.rate_bits,
         overwrite=args.overwrite,
         allow_high_mach=args.allow_high_mach,
         probes=_probes(args, case, scene.params),
@@ -281,6 +302,19 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
             f"{args.restart_file} was written by scheme {snap.get('scheme')!r}, not {args.scheme!r}"
         )
     check_restart_flags(args, case, snap, _case_values(args, case))
+    numerics = snap.get("numerics") or snap["params"]
+    if args.rate_bits is not None and (
+        not numerics.get("single_precision_rates") or numerics.get("rate_bits") != args.rate_bits
+    ):
+        kept = (
+            f"{numerics.get('rate_bits')}-bit rates"
+            if numerics.get("single_precision_rates")
+            else "float64 rates"
+        )
+        raise ValueError(
+            f"--rate-bits cannot change on restart: the snapshot's run carried {kept} "
+            "(drop --rate-bits or give the snapshot's value)"
+        )
     tf = args.tf if args.tf is not None else case.tf
     outdir = args.directory or f"{case.name}_output"
     sim = Simulation.restart(
@@ -293,6 +327,7 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         quiet=args.quiet,
         output_fields=args.fields,
         output_float32=args.float32,
+        checkpoint_every=args.checkpoint_every,
         overwrite=args.overwrite,
         probes=_probes(args, case, snap["params"]),
     )

@@ -18,7 +18,15 @@ import numpy as np
 from . import _core, _guard, _memory
 from . import schemes as _schemes
 from .io import validate as _validate
-from .io.hdf5 import RESTARTABLE_FORMATS, snapshot_name, write_snapshot
+from .io.hdf5 import (
+    CHECKPOINT,
+    OUTPUT,
+    RESTARTABLE_FORMATS,
+    checkpoint_dir,
+    newest_checkpoint,
+    snapshot_name,
+    write_snapshot,
+)
 from .io.rundir import RunDir
 from .io.xdmf import XdmfIndex, snapshot_entry
 from .progress import Progress
@@ -43,6 +51,7 @@ class RunInfo:
     dt: float = 0.0
     wall_time: float = 0.0
     snapshots: list[Path] = field(default_factory=list)
+    checkpoints: list[Path] = field(default_factory=list)
 
     @property
     def particle_steps_per_second(self) -> float:
@@ -66,14 +75,20 @@ class Simulation:
     scheme : a scheme name (``"edac"``) or a :class:`~edacsph.schemes.Scheme`
     tf : final time; the last step lands on it exactly
     dt : fixed time step (default: the scheme's stable step)
-    output_dir : write snapshots there (t = 0, every ``pfreq`` steps, and the end)
+    output_dir : write output snapshots there (t = 0, every ``pfreq`` steps, and the end) and
+        checkpoints into its ``checkpoints/`` subfolder
     max_steps : stop after this many steps even before ``tf``
     reorder_every : sort the fluid by cell every this many steps (memory locality)
-    output_fields, output_float32, xdmf : what a snapshot holds (``docs/output.md``)
+    output_fields, output_float32, xdmf : what an output snapshot holds (``docs/output.md``):
+        output snapshots are for viewing (float32 by default) and cannot be restarted from
+    checkpoint_every : write a checkpoint (the full float64 state, which a restart continues
+        bitwise) every this many output snapshots, and always at the end of a run and when it is
+        stopped by SIGINT/SIGTERM; 0: only then
     overwrite : replace another run's snapshots in ``output_dir`` (otherwise such a directory is
         refused; a restart continuing its own run there is always allowed)
-    single_precision_rates, rate_bits : the rates carried between steps are float32 values of
-        ``rate_bits`` significant bits (default 16; 24 is plain float32); False keeps float64
+    single_precision_rates, rate_bits : True rounds the rates carried between steps to float32
+        values of ``rate_bits`` significant bits (16; 24 is plain float32), which makes
+        checkpoints smaller but changes the trajectory; the default False keeps them in float64
     probes : a :class:`~edacsph.probes.Probes`: fields sampled at points every k steps
         (``probes.csv`` in the output directory)
     writers : further writers called on their triggers (:mod:`edacsph.writers`)
@@ -102,9 +117,10 @@ class Simulation:
         reorder_every: int = 25,
         quiet: bool = True,
         output_fields: Any = None,
-        output_float32: bool = False,
+        output_float32: bool = True,
         xdmf: bool = True,
-        single_precision_rates: bool = True,
+        checkpoint_every: int = 10,
+        single_precision_rates: bool = False,
         rate_bits: int = 16,
         overwrite: bool = False,
         allow_high_mach: bool = False,
@@ -139,6 +155,16 @@ class Simulation:
                 raise ValueError("output_fields: give at least one property name")
         self.output_fields = output_fields
         self.output_float32 = bool(output_float32)
+        if isinstance(checkpoint_every, bool) or not isinstance(checkpoint_every, int):
+            raise ValueError(
+                f"checkpoint_every must be a non-negative integer, got {checkpoint_every!r}"
+            )
+        if checkpoint_every < 0:
+            raise ValueError(
+                f"checkpoint_every must be a non-negative integer, got {checkpoint_every!r}"
+            )
+        self.checkpoint_every = checkpoint_every
+        self._last_checkpoint: int | None = None
         self.xdmf = bool(xdmf)
         self.t = 0.0
         self.step_count = 0
@@ -154,9 +180,9 @@ class Simulation:
         self.numerics: dict[str, Any] = dict(self.scheme.p)
         self.numerics["dt"] = self.dt
         _guard.check_mach(scene, float(self.numerics["c0"]), bool(allow_high_mach))
-        # Carried rates rounded to rate_bits significant bits of a float32 (see _round_rates):
-        # exact restarts from snapshots of up to 22 bytes a particle less; False keeps them in
-        # float64.
+        # Carried rates optionally rounded to rate_bits significant bits of a float32 (see
+        # _round_rates): checkpoints of up to 22 bytes a particle less, at the price of another
+        # trajectory; the default keeps them in float64.
         self.single_precision_rates = bool(single_precision_rates)
         try:
             bits = None if isinstance(rate_bits, bool) else operator.index(rate_bits)
@@ -217,7 +243,9 @@ class Simulation:
     def restart(
         cls, path: str | Path, *, tf: float, output_dir: str | Path | None = None, **kwargs: Any
     ) -> Simulation:
-        """Continue a run from a snapshot written by :meth:`write`.
+        """Continue a run from a checkpoint written by :meth:`write_checkpoint` (or a
+        restartable snapshot of format 2 or 3). An output snapshot (:meth:`write`) is refused,
+        naming the newest checkpoint of its run where there is one.
 
         The scene (with its parameters), the scheme (with its options), the time step and every
         stored rate come from the file; the other derived parameters are derived again and must
@@ -230,10 +258,7 @@ class Simulation:
         snap = read_snapshot(path)  # checked: structure, sizes, names, finite values
         _validate.check_restart(path, snap)
         if not snap.get("restartable", 1):
-            raise ValueError(
-                f"{path}: written with selected fields or float32, so it lacks the "
-                "full integrator state; it cannot be restarted exactly"
-            )
+            raise ValueError(_not_a_checkpoint(Path(path), snap))
         if snap.get("format_version") not in RESTARTABLE_FORMATS:
             raise ValueError(
                 f"{path}: snapshot format version {snap.get('format_version')} is not one of "
@@ -478,6 +503,9 @@ class Simulation:
 
     # -- output --------------------------------------------------------------------------------
     def write(self) -> Path | None:
+        """Write an output snapshot of the current state (for viewing: the fields
+        ``output_fields``, float32 unless ``output_float32=False``; not restartable) and add it
+        to the XDMF index. Returns its path, or None without an output directory."""
         if self.output_dir is None:
             return None
         self.output_dir = Path(self.output_dir)
@@ -513,9 +541,10 @@ class Simulation:
                     else self.output_fields
                 ),
                 float32=self.output_float32,
-                restartable=self.output_fields is None,
+                restartable=False,  # the state a restart needs is the checkpoints' job
                 layout=layout,
                 points=self.xdmf,  # the index's geometry: not needed without an index
+                kind=OUTPUT,
             )
             counts = {name: len(pa) for name, pa in sc.arrays().items()}
             entry = snapshot_entry(
@@ -534,6 +563,56 @@ class Simulation:
                 f"{exc.strerror or exc}"
             ) from None
         self.info.snapshots.append(path)
+        return path
+
+    def write_checkpoint(self) -> Path | None:
+        """Write a checkpoint of the current state: ``checkpoints/CASE_STEP.h5`` in the output
+        directory, every property a restart needs in float64 (the carried rates in float32 only
+        when they are rounded to it: ``single_precision_rates``), whatever ``output_fields`` and
+        ``output_float32`` say. A restart from it is bitwise the run never interrupted. Not
+        listed in the XDMF index. Returns its path, or None without an output directory."""
+        if self.output_dir is None:
+            return None
+        self.output_dir = Path(self.output_dir)
+        if self._rundir is None or self._rundir.directory != self.output_dir:
+            self._prepare_output()
+        elif not self._rundir.locked:
+            self._rundir.claim(overwrite=self.overwrite, upto=-1)
+        sc = self.scene
+        folder = checkpoint_dir(self.output_dir)
+        path = folder / snapshot_name(sc.case, self.step_count)
+        try:
+            folder.mkdir(exist_ok=True)
+            write_snapshot(
+                path,
+                t=self.t,
+                step=self.step_count,
+                dim=sc.dim,
+                scheme=self.scheme.name,
+                case=sc.case,
+                params=sc.params,
+                scheme_options=self.scheme.options(),
+                numerics=self.numerics,
+                arrays=sc.arrays(),
+                constants=dict(h=float(self.numerics["h"])),
+                extra_attrs=dict(
+                    lo=np.asarray(sc.lo),
+                    hi=np.asarray(sc.hi),
+                    periodic=np.asarray(sc.periodic, dtype=np.int8),
+                    run_id=self.run_id,
+                ),
+                fields=self.scheme.snapshot_layout(sc.dim),
+                restartable=True,
+                points=False,  # read by restarts only, which take x, y (z)
+                kind=CHECKPOINT,
+            )
+        except OSError as exc:
+            raise OutputError(
+                f"could not write checkpoint {path} at step {self.step_count}, t = {self.t:.6g}: "
+                f"{exc.strerror or exc}"
+            ) from None
+        self._last_checkpoint = self.step_count
+        self.info.checkpoints.append(path)
         return path
 
     # -- the loop ------------------------------------------------------------------------------
@@ -580,9 +659,12 @@ class Simulation:
     def run(self) -> RunInfo:
         """Advance to ``tf`` (or ``max_steps``); returns timing and the snapshots written.
 
-        SIGINT or SIGTERM during the run stop it after the current step: a final snapshot is
-        written and :class:`Interrupted` is raised. A blow-up raises :class:`BlowUpError` and
-        writes nothing more (the last snapshot on disk is the last good state). A call while
+        Output snapshots are written at step 0, every ``pfreq`` steps and at the end; a
+        checkpoint with every ``checkpoint_every``-th output snapshot and at the end. SIGINT or
+        SIGTERM during the run stop it after the current step: a final snapshot and checkpoint
+        are written and :class:`Interrupted` is raised. A blow-up raises :class:`BlowUpError`
+        and writes nothing more (the last checkpoint and output snapshots on disk hold the last
+        good states). A call while
         this Simulation (or another over the same arrays) runs in another thread raises
         RuntimeError; arrays resized or replaced since it was built raise ValueError.
         """
@@ -620,6 +702,9 @@ class Simulation:
                 self._call_writers()
                 if self.step_count % self.pfreq == 0:
                     self.write()
+                    k = self.checkpoint_every
+                    if k and (self.step_count // self.pfreq) % k == 0:
+                        self.write_checkpoint()
                 progress.update(self.t, self.step_count)
                 if stop:
                     break
@@ -634,9 +719,13 @@ class Simulation:
             self.info.particle_steps += steps_done * n
         if self.step_count % self.pfreq != 0:
             self.write()
+        if self._last_checkpoint != self.step_count:
+            self.write_checkpoint()  # the end of every run, and a stop, leave a checkpoint
         self.close()
         if stop:
-            where = f"; final snapshot {self.info.snapshots[-1]}" if self.info.snapshots else ""
+            where = (
+                f"; final checkpoint {self.info.checkpoints[-1]}" if self.info.checkpoints else ""
+            )
             raise Interrupted(
                 f"stopped by {stop[0]} at step {self.step_count}, t = {self.t:.6g}{where}"
             )
@@ -648,7 +737,22 @@ _ARRAYS_LOCK = threading.Lock()
 
 
 class Interrupted(RuntimeError):
-    """The run was stopped by SIGINT or SIGTERM after writing a final snapshot."""
+    """The run was stopped by SIGINT or SIGTERM after writing a final snapshot and checkpoint."""
+
+
+def _not_a_checkpoint(path: Path, snap: dict[str, Any]) -> str:
+    """The one line refusing a restart from a file without the full state (an output snapshot,
+    or one written with selected fields or float32), naming its run's newest checkpoint."""
+    what = (
+        "an output snapshot (for viewing)"
+        if snap.get("kind") == OUTPUT
+        else "written with selected fields or float32, so it"
+    )
+    head = f"{path}: {what} lacks the full integrator state; it cannot be restarted exactly"
+    newest = newest_checkpoint(path.parent, snap.get("run_id"))
+    if newest is not None:
+        return f"{head}: restart from the run's newest checkpoint, {newest}"
+    return f"{head}, and its folder holds no checkpoint of its run (checkpoints/)"
 
 
 def snap_scheme_options(snap: dict[str, Any]) -> dict[str, Any]:

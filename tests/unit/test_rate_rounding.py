@@ -1,5 +1,6 @@
-"""The carried rates are rounded to float32 values of `rate_bits` significant bits (default 16):
-checked against an independent NumPy rounding, and the option's contract."""
+"""The carried rates stay float64 by default; `single_precision_rates=True` rounds them to float32
+values of `rate_bits` significant bits (16 unless given): checked against an independent NumPy
+rounding, and the option's contract."""
 
 from __future__ import annotations
 
@@ -69,7 +70,12 @@ def test_rate_bits_option(tmp_path):
         edacsph.Simulation(scene, "edac-tv", tf=0.0, rate_bits=True)
     assert edacsph.Simulation(scene, "edac-tv", tf=0.0, rate_bits=np.int64(12)).rate_bits == 12
     sim = edacsph.Simulation(
-        cases.get("taylor_green").make(nx=8), "edac-tv", tf=1e3, max_steps=3, rate_bits=24
+        cases.get("taylor_green").make(nx=8),
+        "edac-tv",
+        tf=1e3,
+        max_steps=3,
+        single_precision_rates=True,
+        rate_bits=24,
     )
     sim.run()
     assert sim.params["rate_bits"] == 24
@@ -88,3 +94,32 @@ def test_integrator_refuses_scalars_that_share_columns():
         with pytest.raises(ValueError, match="shares a column"):
             sim.system.pec_predict(1e-4, bad)
     np.testing.assert_array_equal(sim.scene.fluid["p"], before)
+
+
+@pytest.mark.parametrize("scheme", ["edac", "edac-tv", "tvf", "wcsph"])
+def test_carried_rates_are_float64_by_default(tmp_path, scheme):
+    """A run's carried rates are not rounded unless asked: some are not float32 values, and its
+    checkpoint stores them in float64; with rounding asked, all are 16-bit float32 values."""
+    sim = edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10), scheme, tf=1e3, max_steps=3, output_dir=tmp_path
+    )
+    assert sim.single_precision_rates is False and sim.params["single_precision_rates"] is False
+    sim.run()
+    import h5py
+
+    with h5py.File(sim.info.checkpoints[-1]) as f:
+        for prop in sim.scheme.rounded_rates(2):
+            v = sim.scene.fluid[prop]
+            assert not np.array_equal(v, v.astype(np.float32)), prop
+            assert f["fluid"][prop].dtype == np.float64, prop
+    rounded = edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10),
+        scheme,
+        tf=1e3,
+        max_steps=3,
+        single_precision_rates=True,
+    )
+    rounded.run()
+    for prop in rounded.scheme.rounded_rates(2):
+        v = rounded.scene.fluid[prop]
+        np.testing.assert_array_equal(v, _nearest_with_bits(v, 16), err_msg=prop)

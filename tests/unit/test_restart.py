@@ -1,5 +1,5 @@
-"""Exact restart: a run restarted from the snapshot at step k reaches, at step n, the same bits
-as the uninterrupted run."""
+"""Exact restart: a run restarted from the checkpoint at step k reaches, at step n, the same bits
+as the uninterrupted run; output snapshots are for viewing and refuse a restart."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pytest
 
 import edacsph
 from edacsph import cases, cli
-from edacsph.io import list_snapshots, read_snapshot
+from edacsph.io import list_checkpoints, list_snapshots, read_snapshot
 
 SETUPS = [
     ("taylor_green", "edac-tv", dict(nx=12), {}),
@@ -33,11 +33,19 @@ def test_restart_is_bitwise(tmp_path, case, scheme, make, opts):
     mod = cases.get(case)
     full = tmp_path / "full"
     sim = edacsph.Simulation(
-        mod.make(**make), scheme, tf=1e6, max_steps=60, output_dir=full, pfreq=20, **opts
+        mod.make(**make),
+        scheme,
+        tf=1e6,
+        max_steps=60,
+        output_dir=full,
+        pfreq=20,
+        checkpoint_every=1,
+        **opts,
     )
     sim.run()
-    snaps = list_snapshots(full)
-    start = [p for p in snaps if read_snapshot(p)["step"] == 20][0]
+    snaps = list_checkpoints(full)
+    assert [read_snapshot(p)["step"] for p in snaps] == [20, 40, 60]
+    start = snaps[0]
     part = tmp_path / "part"
     sim2 = edacsph.Simulation.restart(start, tf=1e6, max_steps=60, output_dir=part, pfreq=20)
     assert sim2.step_count == 20 and sim2.scheme.name == scheme
@@ -48,7 +56,7 @@ def test_restart_is_bitwise(tmp_path, case, scheme, make, opts):
     assert sim2.scheme.options() == sim.scheme.options()
     assert sim2.numerics == sim.numerics
     sim2.run()
-    a, b = read_snapshot(snaps[-1]), read_snapshot(list_snapshots(part)[-1])
+    a, b = read_snapshot(snaps[-1]), read_snapshot(list_checkpoints(part)[-1])
     assert a["step"] == b["step"] == 60 and a["t"] == b["t"]
     for name in a["arrays"]:
         for prop, values in a["arrays"][name].items():
@@ -59,6 +67,98 @@ def test_restart_is_bitwise(tmp_path, case, scheme, make, opts):
         for prop in pa.properties:
             if prop in other:
                 np.testing.assert_array_equal(pa[prop], other[prop], err_msg=f"live {name}.{prop}")
+
+
+def test_output_snapshots_refuse_a_restart_naming_the_newest_checkpoint(tmp_path):
+    """Output snapshots are float32 views, not restartable: a restart from one is refused in one
+    line naming its run's newest checkpoint, or saying there is none."""
+    d = tmp_path / "run"
+    sim = edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10),
+        "edac-tv",
+        tf=1e3,
+        max_steps=6,
+        pfreq=2,
+        checkpoint_every=2,
+        output_dir=d,
+    )
+    sim.run()
+    out = list_snapshots(d)
+    assert [p.name for p in out] == [f"taylor_green_{k:06d}.h5" for k in (0, 2, 4, 6)]
+    with h5py.File(out[1]) as f:
+        assert f.attrs["restartable"] == 0 and f.attrs["kind"] == "output"
+        # every field in float32 (h, one constant, compresses to nothing whatever its dtype)
+        assert {f["fluid"][k].dtype for k in f["fluid"] if k != "h"} == {np.dtype(np.float32)}
+    with h5py.File(list_checkpoints(d)[0]) as f:
+        assert f.attrs["restartable"] == 1 and f.attrs["kind"] == "checkpoint"
+        assert f["fluid/x"].dtype == f["fluid/u"].dtype == f["fluid/au"].dtype == np.float64
+    newest = d / "checkpoints" / "taylor_green_000006.h5"
+    with pytest.raises(ValueError) as exc:
+        edacsph.Simulation.restart(out[1], tf=1.0)
+    msg = str(exc.value)
+    assert "output snapshot" in msg and f"newest checkpoint, {newest}" in msg and "\n" not in msg
+    for p in list_checkpoints(d):
+        p.unlink()
+    with pytest.raises(ValueError, match="holds no checkpoint of its run"):
+        edacsph.Simulation.restart(out[1], tf=1.0)
+    assert cli.main(["run", "taylor_green", "--restart-file", str(out[1])]) == 2
+
+
+class _StopAt:
+    """A writer that sends this process SIGINT after step ``step``, as a user's Ctrl-C would."""
+
+    every = 1
+
+    def __init__(self, step: int) -> None:
+        self.step = step
+
+    def attach(self, sim) -> None:
+        pass
+
+    def sample(self, sim) -> None:
+        if sim.step_count == self.step:
+            import os
+            import signal
+
+            os.kill(os.getpid(), signal.SIGINT)
+
+    def flush(self, sim) -> None:
+        pass
+
+
+def test_checkpoint_cadence_every_k_outputs_end_and_interrupt(tmp_path):
+    """Checkpoints every K output snapshots, at the end of a run and when it is stopped by a
+    signal; a restart from the interrupted run's last checkpoint reaches the bits of the run
+    never stopped. Only output snapshots are in the XDMF index."""
+
+    def make(d, **kw):
+        return edacsph.Simulation(
+            cases.get("taylor_green").make(nx=10), "edac", tf=1e3, output_dir=d, pfreq=2, **kw
+        )
+
+    steps = lambda paths: [read_snapshot(p)["step"] for p in paths]  # noqa: E731
+    full = make(tmp_path / "full", max_steps=11, checkpoint_every=2)
+    info = full.run()
+    assert steps(list_snapshots(tmp_path / "full")) == [0, 2, 4, 6, 8, 10, 11]
+    assert steps(list_checkpoints(tmp_path / "full")) == [4, 8, 11] == steps(info.checkpoints)
+    import re
+
+    xmf = (tmp_path / "full" / "taylor_green.xmf").read_text()
+    indexed = set(re.findall(r">([^<>]*\.h5):", xmf))
+    assert indexed == {p.name for p in list_snapshots(tmp_path / "full")}
+    assert steps(make(tmp_path / "end", max_steps=5, checkpoint_every=0).run().checkpoints) == [5]
+    stopped = make(tmp_path / "stop", max_steps=11, checkpoint_every=2, writers=[_StopAt(5)])
+    with pytest.raises(edacsph.simulation.Interrupted, match="final checkpoint .*000005.h5"):
+        stopped.run()
+    assert steps(list_checkpoints(tmp_path / "stop")) == [4, 5]
+    again = edacsph.Simulation.restart(
+        list_checkpoints(tmp_path / "stop")[-1], tf=1e3, max_steps=11, output_dir=tmp_path / "stop"
+    )
+    again.run()
+    for prop in full.scene.fluid.properties:
+        np.testing.assert_array_equal(full.scene.fluid[prop], again.scene.fluid[prop], prop)
+    with pytest.raises(ValueError, match="checkpoint_every must be a non-negative integer"):
+        make(tmp_path / "bad", checkpoint_every=-1)
 
 
 def test_selected_fields_or_float32_are_not_restartable(tmp_path):
@@ -96,6 +196,8 @@ def test_cli_restart(tmp_path, capsys):
                 "30",
                 "--pfreq",
                 "10",
+                "--checkpoint-every",
+                "1",
                 "-d",
                 str(d),
                 "-q",
@@ -103,7 +205,7 @@ def test_cli_restart(tmp_path, capsys):
         )
         == 0
     )
-    snap = [p for p in list_snapshots(d) if p.name.endswith("000010.h5")][0]
+    snap = [p for p in list_checkpoints(d) if p.name.endswith("000010.h5")][0]
     d2 = tmp_path / "again"
     assert (
         cli.main(
@@ -121,8 +223,8 @@ def test_cli_restart(tmp_path, capsys):
         )
         == 0
     )
-    a = read_snapshot(list_snapshots(d)[-1])["arrays"]["fluid"]["u"]
-    b = read_snapshot(list_snapshots(d2)[-1])["arrays"]["fluid"]["u"]
+    a = read_snapshot(list_checkpoints(d)[-1])["arrays"]["fluid"]["u"]
+    b = read_snapshot(list_checkpoints(d2)[-1])["arrays"]["fluid"]["u"]
     np.testing.assert_array_equal(a, b)
     # Wrong case, changed settings, foreign file: refused with one line.
     assert cli.main(["run", "poiseuille", "--restart-file", str(snap), "-d", str(d2)]) == 2
@@ -194,7 +296,7 @@ def test_format2_snapshot_restarts(tmp_path, tag, case, make, scheme, opts):
     mid = edacsph.Simulation.restart(start, tf=1e3, max_steps=15, output_dir=tmp_path / "b")
     mid.run()
     again = edacsph.Simulation.restart(
-        list_snapshots(tmp_path / "b")[-1], tf=1e3, max_steps=20, output_dir=tmp_path / "c"
+        list_checkpoints(tmp_path / "b")[-1], tf=1e3, max_steps=20, output_dir=tmp_path / "c"
     )
     again.run()
     assert again.scene.params == fresh.params
@@ -202,13 +304,21 @@ def test_format2_snapshot_restarts(tmp_path, tag, case, make, scheme, opts):
         np.testing.assert_array_equal(sim.scene.fluid[prop], again.scene.fluid[prop], prop)
     # where this build reproduces the old run's bits (same arithmetic: same machine and build
     # flags), the restart continues it bitwise
-    ref = edacsph.Simulation(cases.get(case).make(**make), scheme, tf=1e3, max_steps=10, **opts)
+    ref = edacsph.Simulation(
+        cases.get(case).make(**make),
+        scheme,
+        tf=1e3,
+        max_steps=10,
+        single_precision_rates=legacy["single_precision_rates"],
+        rate_bits=legacy["rate_bits"],
+        **opts,
+    )
     ref.run()
     old10 = read_snapshot(start)["arrays"]["fluid"]
     if not all(np.array_equal(np.sort(old10[k]), np.sort(ref.scene.fluid[k])) for k in ("x", "u")):
         pytest.skip("this build's arithmetic differs from the one that wrote the snapshots")
     old20 = read_snapshot(FORMAT2 / f"{tag}_000020.h5")["arrays"]["fluid"]
-    new20 = read_snapshot(list_snapshots(tmp_path / "a")[-1])["arrays"]["fluid"]
+    new20 = read_snapshot(list_checkpoints(tmp_path / "a")[-1])["arrays"]["fluid"]
     for prop, values in old20.items():
         np.testing.assert_array_equal(values, new20[prop], err_msg=prop)
 
@@ -218,7 +328,7 @@ def test_restart_refuses_numerics_that_do_not_follow(tmp_path):
         cases.get("taylor_green").make(nx=10), "edac-tv", tf=1e3, max_steps=2, output_dir=tmp_path
     )
     sim.run()
-    snap = list_snapshots(tmp_path)[-1]
+    snap = list_checkpoints(tmp_path)[-1]
     import json
 
     with h5py.File(snap, "r+") as f:
@@ -233,14 +343,14 @@ def test_cli_restart_accepts_the_same_command_and_refuses_changes(tmp_path, caps
     d = tmp_path / "run"
     same = ["run", "couette", "--nx", "8", "--re", "50", "--edac-alpha", "0.4", "--hdx", "1.1"]
     same += ["--no-wall-pushes-only", "--kernel", "quintic"]
-    tail = ["--max-steps", "30", "--pfreq", "10", "-q", "--no-plots"]
+    tail = ["--max-steps", "30", "--pfreq", "10", "--checkpoint-every", "1", "-q", "--no-plots"]
     assert cli.main([*same, *tail, "-d", str(d)]) == 0
-    snap = str([p for p in list_snapshots(d) if p.name.endswith("000010.h5")][0])
+    snap = str([p for p in list_checkpoints(d) if p.name.endswith("000010.h5")][0])
     # the same command with --restart-file added, old spellings included
     d2 = tmp_path / "again"
     assert cli.main([*same, *tail, "-d", str(d2), "--restart-file", snap]) == 0
-    a = read_snapshot(list_snapshots(d)[-1])["arrays"]["fluid"]
-    b = read_snapshot(list_snapshots(d2)[-1])["arrays"]["fluid"]
+    a = read_snapshot(list_checkpoints(d)[-1])["arrays"]["fluid"]
+    b = read_snapshot(list_checkpoints(d2)[-1])["arrays"]["fluid"]
     for prop in a:
         np.testing.assert_array_equal(a[prop], b[prop], err_msg=prop)
     old = ["run", "couette", "--alpha", "0.4", "--form", "journal", "--kernel", "QuinticSpline"]
@@ -278,9 +388,9 @@ def test_cli_restart_accepts_the_same_command_where_h_is_a_multiple_of_dx(
     """Cases whose depth must be a whole number of dx accept their own command on restart, and
     still refuse a change of nx, of the depth and of the wall layers."""
     d = tmp_path / "run"
-    tail = ["--max-steps", "4", "--pfreq", "2", "-q", "--no-plots"]
+    tail = ["--max-steps", "4", "--pfreq", "2", "--checkpoint-every", "1", "-q", "--no-plots"]
     assert cli.main(["run", case, *flags, *tail, "-d", str(d)]) == 0
-    snap = str(d / f"{case}_000002.h5")
+    snap = str(d / "checkpoints" / f"{case}_000002.h5")
     capsys.readouterr()
     again = ["run", case, *flags, *tail, "-d", str(tmp_path / "again"), "--restart-file", snap]
     assert cli.main(again) == 0, capsys.readouterr().err

@@ -27,6 +27,11 @@ FORMAT_VERSION = 3
 #: the format versions a restart reads
 RESTARTABLE_FORMATS = (2, 3)
 _SNAP = re.compile(r"^(?P<case>.+)_(?P<step>\d{6,})\.h5$")
+#: the subfolder of a run directory that holds its checkpoints (the full state a restart reads);
+#: the run directory itself holds the output snapshots, for viewing
+CHECKPOINT_DIR = "checkpoints"
+#: the ``kind`` attribute of the two sorts of file
+OUTPUT, CHECKPOINT = "output", "checkpoint"
 
 
 def snapshot_name(case: str, step: int) -> str:
@@ -53,6 +58,7 @@ def write_snapshot(
     numerics: dict[str, Any] | None = None,
     layout: dict[str, dict[str, int]] | None = None,
     points: bool = True,
+    kind: str | None = None,
 ) -> Path:
     """Write one snapshot to ``path`` atomically (a temporary file in the same folder, then a
     rename): a reader never sees a partial file under the final name.
@@ -72,7 +78,8 @@ def write_snapshot(
     the XDMF index's geometry (ParaView's Xdmf3 readers take only interleaved coordinates);
     readers and restarts use ``x``, ``y`` (``z``). ``layout``: a dict filled with {array:
     {dataset: bytes per value}} of what was written, so that an index can describe the file
-    without opening it.
+    without opening it. ``kind``: recorded as the ``kind`` attribute (``"output"``, a snapshot for
+    viewing; ``"checkpoint"``, the full state for a restart).
     """
     if restartable is None:
         restartable = fields is None and not float32
@@ -90,6 +97,8 @@ def write_snapshot(
             _write_json_attrs(f, params=params, scheme_options=scheme_options, numerics=numerics)
             f.attrs["format_version"] = FORMAT_VERSION
             f.attrs["restartable"] = int(bool(restartable) and not float32)
+            if kind is not None:
+                f.attrs["kind"] = str(kind)
             for k, v in (extra_attrs or {}).items():
                 f.attrs[k] = v
             for name, pa in arrays.items():
@@ -194,6 +203,33 @@ def list_snapshots(directory: str | os.PathLike, *, only_snapshots: bool = False
     found = [(int(m["step"]), p) for p in d.iterdir() if (m := _SNAP.match(p.name))]
     files = [p for _, p in sorted(found)]
     return [p for p in files if _is_snapshot(p)] if only_snapshots else files
+
+
+def checkpoint_dir(directory: str | os.PathLike) -> Path:
+    """Where a run writing into ``directory`` keeps its checkpoints: ``directory/checkpoints``."""
+    return Path(directory) / CHECKPOINT_DIR
+
+
+def list_checkpoints(directory: str | os.PathLike) -> list[Path]:
+    """The checkpoints of the run directory ``directory`` (in ``directory/checkpoints``), in step
+    order; empty when there are none."""
+    d = checkpoint_dir(directory)
+    return list_snapshots(d) if d.is_dir() else []
+
+
+def newest_checkpoint(directory: str | os.PathLike, run_id: Any) -> Path | None:
+    """The checkpoint of run ``run_id`` with the highest step in run directory ``directory``, or
+    None. Unreadable files and other runs' checkpoints are passed over."""
+    for p in reversed(list_checkpoints(directory)):
+        try:
+            with validate.open_snapshot(p) as f:
+                rid = f.attrs.get("run_id")
+                rid = rid.decode() if isinstance(rid, bytes) else rid
+                if run_id is None or rid == run_id:
+                    return p
+        except (ValueError, OSError, RuntimeError):
+            continue
+    return None
 
 
 def _is_snapshot(path: Path) -> bool:

@@ -15,7 +15,7 @@ import os
 from pathlib import Path
 
 from . import validate
-from .hdf5 import list_snapshots
+from .hdf5 import list_checkpoints, list_snapshots
 from .xdmf import entry_from_file
 
 LOCK_NAME = ".edacsph.lock"
@@ -110,6 +110,19 @@ class RunDir:
                 continue  # unreadable: neither this run's nor a run's we could recognise
             if upto is None or step <= upto:
                 own[step] = entry
+        for p in list_checkpoints(self.directory):  # checkpoints/: never indexed
+            try:
+                with validate.open_snapshot(p) as f:
+                    if "format_version" not in f.attrs or "case" not in f.attrs:
+                        continue  # not an edacsph file: left alone
+                    rid = f.attrs.get("run_id")
+                    rid = rid.decode() if isinstance(rid, bytes) else rid
+                    case = f.attrs["case"]
+                    case = case.decode() if isinstance(case, bytes) else str(case)
+            except (ValueError, OSError, RuntimeError, KeyError):
+                continue
+            if rid != self.run_id and not (rid is None and case == self.legacy_case):
+                others.append((p, case))
         if others and not overwrite:
             names = ", ".join(p.name for p, _ in others[:2]) + (", ..." if len(others) > 2 else "")
             raise ValueError(
