@@ -118,7 +118,7 @@ def _restart_from(content: bytes | None, make_h5=None):
 def _truncated(tmp):
     d = tmp / "run"
     edacsph.Simulation(_tg(), "edac-tv", tf=1e-3, output_dir=d).run()
-    snap = sorted(d.glob("*.h5"))[-1]
+    snap = sorted((d / "checkpoints").glob("*.h5"))[-1]
     bad = tmp / "trunc.h5"
     bad.write_bytes(snap.read_bytes()[:1500])
     edacsph.Simulation.restart(bad, tf=1.0)
@@ -129,7 +129,7 @@ def _old_version(tmp):
 
     d = tmp / "run"
     edacsph.Simulation(_tg(), "edac-tv", tf=1e-3, output_dir=d).run()
-    snap = sorted(d.glob("*.h5"))[-1]
+    snap = sorted((d / "checkpoints").glob("*.h5"))[-1]
     with h5py.File(snap, "r+") as f:
         f.attrs["format_version"] = 99
     edacsph.Simulation.restart(snap, tf=1.0)
@@ -142,7 +142,7 @@ def _edited_numerics(tmp):
 
     d = tmp / "run"
     edacsph.Simulation(_tg(), "edac-tv", tf=1e-3, output_dir=d).run()
-    snap = sorted(d.glob("*.h5"))[-1]
+    snap = sorted((d / "checkpoints").glob("*.h5"))[-1]
     with h5py.File(snap, "r+") as f:
         numerics = json.loads(f.attrs["numerics"])
         numerics["h"] *= 1.5
@@ -198,11 +198,18 @@ def _unwritable(tmp):
     edacsph.Simulation(_tg(), "edac-tv", tf=1.0, output_dir=blocker / "sub")
 
 
-def _snapshot(tmp):
-    """A real restartable snapshot (Taylor-Green, nx = 10, step 2) in tmp/run."""
+def _snapshot(tmp, checkpoint=True):
+    """A real checkpoint (Taylor-Green, nx = 10, step 2) in tmp/run/checkpoints, or with
+    ``checkpoint=False`` the output snapshot of that step in tmp/run (what plots read)."""
     d = tmp / "run"
-    edacsph.Simulation(_tg(), "edac-tv", tf=1e3, max_steps=2, pfreq=2, output_dir=d).run()
-    return sorted(d.glob("*_000002.h5"))[-1]
+    if not d.exists():
+        edacsph.Simulation(_tg(), "edac-tv", tf=1e3, max_steps=2, pfreq=2, output_dir=d).run()
+    return sorted((d / "checkpoints" if checkpoint else d).glob("*_000002.h5"))[-1]
+
+
+def _output_snapshot(tmp):
+    """A restart from an output snapshot (for viewing), whose run left a checkpoint."""
+    edacsph.Simulation.restart(_snapshot(tmp, checkpoint=False), tf=1.0)
 
 
 def _json_edit(attr, **change):
@@ -271,20 +278,22 @@ def _flip_chunk(f):
 
 
 def _bad_file(edit, then="restart"):
-    """A real snapshot edited by ``edit(h5py.File)``, then restarted from or plotted."""
+    """A real checkpoint and output snapshot, each edited by ``edit(h5py.File)``, then the
+    checkpoint restarted from or the output snapshots plotted."""
 
     def call(tmp):
         import h5py
 
         snap = _snapshot(tmp)
-        with h5py.File(snap, "r+") as f:
-            edit(f)
+        for p in (snap, _snapshot(tmp, checkpoint=False)):
+            with h5py.File(p, "r+") as f:
+                edit(f)
         if then == "restart":
             edacsph.Simulation.restart(snap, tf=1.0, output_dir=tmp / "out")
         else:
             from edacsph.analysis.plots import plot_run
 
-            plot_run(snap.parent)
+            plot_run(snap.parent.parent)
 
     return call
 
@@ -1042,6 +1051,14 @@ CATALOGUE: list[Entry] = [
         ValueError,
         "cannot be restarted exactly",
     ),
+    E(
+        "restart-output-snapshot",
+        "Simulation.restart",
+        "an output snapshot (for viewing), not a checkpoint",
+        _output_snapshot,
+        ValueError,
+        "restart from the run's newest checkpoint",
+    ),
     # --- snapshot files (restart, plot) -------------------------------------------------------
     E(
         "file-case-path",
@@ -1265,7 +1282,7 @@ CATALOGUE: list[Entry] = [
         "an output directory holding another run's snapshots",
         _other_run,
         ValueError,
-        "holds 2 snapshots of another run .*--overwrite",
+        "holds 2 snapshots and 1 checkpoint of another run .*--overwrite",
     ),
     E(
         "run-locked",

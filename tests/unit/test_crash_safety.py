@@ -1,5 +1,6 @@
 """Crash safety with real processes: SIGKILL leaves every finished snapshot readable and no partial
-file under a snapshot name; SIGINT and SIGTERM write a final snapshot and exit cleanly."""
+file under a snapshot name; SIGINT and SIGTERM write a final snapshot and checkpoint and exit
+cleanly."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ import xml.etree.ElementTree as ET
 import h5py
 import pytest
 
-from edacsph.io import list_snapshots, read_snapshot
+from edacsph.io import list_checkpoints, list_snapshots, read_snapshot
 
 RUN = [
     sys.executable,
@@ -27,6 +28,8 @@ RUN = [
     "1000",
     "--pfreq",
     "2",
+    "--checkpoint-every",
+    "1",
     "--threads",
     "1",
     "-q",
@@ -44,10 +47,10 @@ def start(tmp_path):
     )
 
 
-def wait_for_snapshots(tmp_path, count, timeout=120):
+def wait_for_snapshots(tmp_path, count, timeout=120, listing=list_snapshots):
     t0 = time.time()
     while time.time() - t0 < timeout:
-        if tmp_path.exists() and len(list_snapshots(tmp_path)) >= count:
+        if tmp_path.exists() and len(listing(tmp_path)) >= count:
             return
         time.sleep(0.05)
     raise AssertionError("the run wrote no snapshots in time")
@@ -66,7 +69,9 @@ def test_sigkill_leaves_only_complete_snapshots(tmp_path, delay):
         with h5py.File(p, "r") as f:  # every file with a snapshot name opens and is complete
             assert f["fluid/x"].shape == f["fluid/u"].shape
         read_snapshot(p)
-    others = [p for p in tmp_path.iterdir() if p not in snaps]
+    for p in list_checkpoints(tmp_path):  # checkpoints are written the same way
+        read_snapshot(p)
+    others = [p for p in tmp_path.iterdir() if p not in snaps and p.name != "checkpoints"]
     # Besides the snapshots: the XDMF index (also written atomically, so it parses) and hidden
     # temporaries; nothing that looks like a snapshot.
     for p in others:
@@ -83,9 +88,10 @@ def test_sigint_sigterm_write_final_snapshot(tmp_path, sig, name):
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130
-    assert f"stopped by {name}" in err and "final snapshot" in err and "Traceback" not in err
+    assert f"stopped by {name}" in err and "final checkpoint" in err and "Traceback" not in err
     last = read_snapshot(list_snapshots(tmp_path)[-1])
     assert last["step"] > 0
+    assert read_snapshot(list_checkpoints(tmp_path)[-1])["step"] == last["step"]
 
 
 def test_second_process_locked_out_until_the_first_dies(tmp_path):
@@ -95,7 +101,7 @@ def test_second_process_locked_out_until_the_first_dies(tmp_path):
     without --overwrite is refused because the folder holds another run."""
     proc = start(tmp_path)
     try:
-        wait_for_snapshots(tmp_path, 2)
+        wait_for_snapshots(tmp_path, 1, listing=list_checkpoints)
         second = subprocess.run(
             RUN + ["-d", str(tmp_path), "--overwrite", "--max-steps", "4"],
             capture_output=True,
@@ -108,8 +114,7 @@ def test_second_process_locked_out_until_the_first_dies(tmp_path):
     finally:
         proc.kill()
         proc.communicate(timeout=30)
-    snaps = list_snapshots(tmp_path)
-    last = snaps[-1]
+    last = list_checkpoints(tmp_path)[-1]
     step = read_snapshot(last)["step"]
     cont = subprocess.run(
         [*RUN[:5], "--restart-file", str(last), "--tf", "1000", "--max-steps", str(step + 2)]
@@ -123,4 +128,4 @@ def test_second_process_locked_out_until_the_first_dies(tmp_path):
     new = subprocess.run(
         RUN + ["-d", str(tmp_path), "--max-steps", "2"], capture_output=True, text=True, timeout=120
     )
-    assert new.returncode == 2 and "snapshots of another run" in new.stderr, new.stderr
+    assert new.returncode == 2 and "checkpoints of another run" in new.stderr, new.stderr

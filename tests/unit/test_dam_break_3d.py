@@ -77,8 +77,9 @@ def test_cli_run_writes_probes_and_a_restart_continues_them(tmp_path):
     assert len(table["t"]) == 1 + 8 // 2
     assert (whole / "probes.h5").exists() and (whole / "dam_break_3d_probes.png").exists()
     assert (whole / "dam_break_3d_p.png").exists()
-    assert run_cli(parts, "--max-steps", "7", "--probe-every", "2", "--no-plots") == 0
-    snap = parts / "dam_break_3d_000003.h5"
+    more = ["--max-steps", "7", "--probe-every", "2", "--checkpoint-every", "1", "--no-plots"]
+    assert run_cli(parts, *more) == 0
+    snap = parts / "checkpoints" / "dam_break_3d_000003.h5"
     rc = run_cli(parts, "--max-steps", "8", "--probe-every", "2", "--restart-file", str(snap))
     assert rc == 0
     assert (parts / "probes.csv").read_text() == (whole / "probes.csv").read_text()

@@ -133,11 +133,15 @@ def test_slow_transient_and_steady_error_bound_and_order():
 
 
 def test_3d_restart_is_exact(tmp_path):
-    """A 3D run restarted from a mid-run snapshot reaches the uninterrupted run's bits."""
+    """A 3D run restarted from a mid-run checkpoint reaches the uninterrupted run's bits."""
     c = cases.get("duct")
     a = c.make(nx=6)
-    edacsph.Simulation(a, "edac", tf=100.0, max_steps=10, pfreq=5, output_dir=tmp_path).run()
-    b = edacsph.Simulation.restart(tmp_path / "duct_000005.h5", tf=100.0, max_steps=10)
+    edacsph.Simulation(
+        a, "edac", tf=100.0, max_steps=10, pfreq=5, checkpoint_every=1, output_dir=tmp_path
+    ).run()
+    b = edacsph.Simulation.restart(
+        tmp_path / "checkpoints" / "duct_000005.h5", tf=100.0, max_steps=10
+    )
     b.run()
     fa, fb = a.fluid, b.scene.fluid
     ia, ib = np.lexsort((fa.x, fa.y, fa.z)), np.lexsort((fb.x, fb.y, fb.z))

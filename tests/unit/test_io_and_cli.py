@@ -12,7 +12,7 @@ import pytest
 
 import edacsph
 from edacsph import cases, cli
-from edacsph.io import list_snapshots, read_snapshot
+from edacsph.io import list_checkpoints, list_snapshots, read_snapshot
 
 
 def test_snapshot_layout_contract(tmp_path):
@@ -38,19 +38,38 @@ def test_snapshot_layout_contract(tmp_path):
         for name in ("x", "y", "u", "v", "p", "rho", "m", "h"):
             for arr in ("fluid", "wall"):
                 assert f[arr][name].ndim == 1 and f[arr][name].shape == (len(scene.arrays()[arr]),)
-        # the state in float64; the carried rates exactly in float32; recomputed fields float32
-        for name in ("x", "y", "u", "v", "p", "m"):
-            assert f["fluid"][name].dtype == np.float64, name
-        for name in ("au", "av", "ap"):
+        # an output snapshot: every field in float32, for viewing, not restartable
+        assert f.attrs["kind"] == "output" and f.attrs["restartable"] == 0
+        for name in ("x", "y", "u", "v", "p", "m", "rho", "au"):
             assert f["fluid"][name].dtype == np.float32, name
+        np.testing.assert_array_equal(f["fluid"]["u"][:], scene.fluid.u.astype(np.float32))
+    # the checkpoint at the end: the state and the carried rates in float64 (not rounded by
+    # default), recomputed fields float32
+    assert [p.name for p in info.checkpoints] == [snaps[-1].name]
+    with h5py.File(info.checkpoints[-1], "r") as f:
+        assert f.attrs["kind"] == "checkpoint" and f.attrs["restartable"] == 1
+        assert f.attrs["step"] == info.steps and "points" not in f["fluid"]
+        for name in ("x", "y", "u", "v", "p", "m", "au", "av", "ap"):
+            assert f["fluid"][name].dtype == np.float64, name
             np.testing.assert_array_equal(f["fluid"][name][:], scene.fluid[name])
-            # 16 significant bits by default: the low byte of every value is zero
-            assert not np.any(f["fluid"][name][:].view(np.uint32) & 0xFF), name
-            assert np.any(f["fluid"][name][:] != 0), name
         assert f["fluid"]["rho"].dtype == np.float32  # journal form: a recomputed weight
         assert f["wall"]["p"].dtype == np.float32  # the Adami pressure, recomputed
         assert np.all(f["fluid"]["h"][:] == params["h"])
-        np.testing.assert_array_equal(f["fluid"]["u"][:], scene.fluid.u)
+    # rates rounded on request: float32 in the checkpoint, 16 significant bits (zero low byte)
+    rounded = edacsph.Simulation(
+        cases.get("couette").make(nx=8, layers=3),
+        "edac",
+        tf=1.0,
+        max_steps=3,
+        output_dir=tmp_path / "rounded",
+        single_precision_rates=True,
+    )
+    with h5py.File(rounded.run().checkpoints[-1], "r") as f:
+        for name in ("au", "av", "ap"):
+            assert f["fluid"][name].dtype == np.float32, name
+            np.testing.assert_array_equal(f["fluid"][name][:], rounded.scene.fluid[name])
+            assert not np.any(f["fluid"][name][:].view(np.uint32) & 0xFF), name
+            assert np.any(f["fluid"][name][:] != 0), name
     # No temporary files left behind (the directory's lock file stays, unlocked).
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == [".edacsph.lock"]
     snap = read_snapshot(snaps[-1])
@@ -151,7 +170,7 @@ def _real_snapshot(tmp_path, nx=10):
     edacsph.Simulation(
         cases.get("taylor_green").make(nx=nx), "edac-tv", tf=1e3, max_steps=2, pfreq=2, output_dir=d
     ).run()
-    return list_snapshots(d)[-1]
+    return list_checkpoints(d)[-1]
 
 
 def _files_outside(root, inside):
@@ -170,7 +189,10 @@ def test_case_attribute_never_becomes_a_path(tmp_path, capsys):
     before = set(tmp_path.rglob("*"))
     with pytest.raises(ValueError, match="cannot name a file"):
         edacsph.Simulation.restart(snap, tf=1.0, output_dir=out)
-    for argv in (["plot", str(snap.parent)], ["animate", str(snap.parent)]):
+    view = list_snapshots(snap.parent.parent)[-1]  # and the output snapshot, which plots read
+    with h5py.File(view, "r+") as f:
+        f.attrs["case"] = "../../escaped"
+    for argv in (["plot", str(view.parent)], ["animate", str(view.parent)]):
         assert cli.main(argv) == cli.EXIT_BAD_INPUT
         err = capsys.readouterr().err
         assert "cannot name a file" in err and err.count("\n") == 1
@@ -217,10 +239,11 @@ def test_malformed_files_one_line_exit_2(tmp_path):
         # make the file with the catalogue's edit, then hand it to the CLI
         with pytest.raises(ValueError):
             e.call(tmp)
-        snap = sorted((tmp / "run").glob("*_000002.h5"))[0]
-        for argv in (
-            ["run", "taylor_green", "--restart-file", str(snap), "-d", str(tmp / "o")],
-            ["plot", str(snap.parent)],
+        chk = tmp / "run" / "checkpoints" / "taylor_green_000002.h5"
+        view = tmp / "run" / "taylor_green_000002.h5"  # both edited alike
+        for argv, snap in (
+            (["run", "taylor_green", "--restart-file", str(chk), "-d", str(tmp / "o")], chk),
+            (["plot", str(view.parent)], view),
         ):
             proc = subprocess.run(
                 [sys.executable, "-m", "edacsph.cli", *argv], capture_output=True, text=True
@@ -278,11 +301,11 @@ def _indexed(xmf):
 def test_folder_of_another_run_refused_unless_overwrite(tmp_path):
     d = tmp_path / "out"
     first = _tg_run(d, steps=3)
-    old = {p: p.read_bytes() for p in list_snapshots(d)}
-    assert len(old) == 4
-    with pytest.raises(ValueError, match="holds 4 snapshots of another run"):
+    old = {p: p.read_bytes() for p in list_snapshots(d) + list_checkpoints(d)}
+    assert len(old) == 5  # steps 0 to 3, and the end's checkpoint
+    with pytest.raises(ValueError, match="holds 4 snapshots and 1 checkpoint of another run"):
         _tg_run(d)
-    assert {p: p.read_bytes() for p in list_snapshots(d)} == old  # untouched
+    assert {p: p.read_bytes() for p in list_snapshots(d) + list_checkpoints(d)} == old
     # a couette run (another case) asked to overwrite: the old run's files and index go
     sim = edacsph.Simulation(
         cases.get("couette").make(nx=8, layers=3),
@@ -297,6 +320,7 @@ def test_folder_of_another_run_refused_unless_overwrite(tmp_path):
     snaps = list_snapshots(d)
     assert [p.name for p in snaps] == [f"couette_00000{k}.h5" for k in range(3)]
     assert not (d / "taylor_green.xmf").exists()
+    assert [p.name for p in list_checkpoints(d)] == ["couette_000002.h5"]
     assert _indexed(d / "couette.xmf") == [p.name for p in snaps]
     for p in snaps:
         with h5py.File(p) as f:
@@ -309,7 +333,7 @@ def test_cli_overwrite_flag(tmp_path, capsys):
     assert cli.main(argv + ["--no-plots"]) == 0
     assert cli.main(argv + ["--no-plots"]) == cli.EXIT_BAD_INPUT
     err = capsys.readouterr().err
-    assert "holds 2 snapshots of another run" in err and "--overwrite" in err
+    assert "holds 2 snapshots and 1 checkpoint of another run" in err and "--overwrite" in err
     assert err.count("\n") == 1
     assert cli.main(argv + ["--no-plots", "--overwrite"]) == 0
 
@@ -318,9 +342,9 @@ def test_restart_continues_its_own_run_in_its_folder(tmp_path):
     """A restart from step 2 into the run's own folder is allowed: it rewrites steps 3 and 4
     with the same bits, and the index lists every step once, in order."""
     d = tmp_path / "out"
-    _tg_run(d, steps=4)
+    _tg_run(d, steps=4, checkpoint_every=1)
     before = {p.name: read_snapshot(p)["arrays"]["fluid"]["u"] for p in list_snapshots(d)}
-    start = [p for p in list_snapshots(d) if p.name.endswith("_000002.h5")][0]
+    start = [p for p in list_checkpoints(d) if p.name.endswith("_000002.h5")][0]
     sim = edacsph.Simulation.restart(start, tf=1e3, max_steps=4, pfreq=1, output_dir=d)
     sim.run()
     names = [p.name for p in list_snapshots(d)]
@@ -357,13 +381,13 @@ def test_restart_from_snapshots_without_run_id(tmp_path):
     """Snapshots written before run ids: a restart from one continues in its folder (the case's
     snapshots without an id count as its run), a new run there is refused."""
     d = tmp_path / "out"
-    _tg_run(d, steps=3)
-    for p in list_snapshots(d):
+    _tg_run(d, steps=3, checkpoint_every=1)
+    for p in list_snapshots(d) + list_checkpoints(d):
         with h5py.File(p, "r+") as f:
             del f.attrs["run_id"]
-    with pytest.raises(ValueError, match="holds 4 snapshots of another run"):
+    with pytest.raises(ValueError, match="holds 4 snapshots and 3 checkpoints of another run"):
         _tg_run(d)
-    start = [p for p in list_snapshots(d) if p.name.endswith("_000001.h5")][0]
+    start = [p for p in list_checkpoints(d) if p.name.endswith("_000001.h5")][0]
     edacsph.Simulation.restart(start, tf=1e3, max_steps=3, pfreq=1, output_dir=d).run()
     assert [p.name for p in list_snapshots(d)] == [f"taylor_green_00000{k}.h5" for k in range(4)]
     assert _indexed(d / "taylor_green.xmf") == [p.name for p in list_snapshots(d)]

@@ -67,7 +67,7 @@ def test_a_dry_probe_reads_nan_as_an_empty_field(tmp_path):
 
 
 def test_restart_continues_the_csv_without_duplicates(tmp_path):
-    """An uninterrupted run and one restarted from a mid-run snapshot (after the first went on
+    """An uninterrupted run and one restarted from a mid-run checkpoint (after the first went on
     past it, as a killed run does) write the same probes.csv, byte for byte."""
     whole, parts = tmp_path / "whole", tmp_path / "parts"
     pts = {"P1": (0.5, 0.1)}
@@ -75,9 +75,16 @@ def test_restart_continues_the_csv_without_duplicates(tmp_path):
         tank(), "edac", tf=1.0, max_steps=30, pfreq=10, output_dir=whole, probes=Probes(pts, 3)
     ).run()
     edacsph.Simulation(
-        tank(), "edac", tf=1.0, max_steps=25, pfreq=10, output_dir=parts, probes=Probes(pts, 3)
+        tank(),
+        "edac",
+        tf=1.0,
+        max_steps=25,
+        pfreq=10,
+        checkpoint_every=1,
+        output_dir=parts,
+        probes=Probes(pts, 3),
     ).run()
-    snap = parts / "hydrostatic_tank_000020.h5"
+    snap = parts / "checkpoints" / "hydrostatic_tank_000020.h5"
     sim = edacsph.Simulation.restart(
         snap, tf=1.0, max_steps=30, pfreq=10, output_dir=parts, probes=Probes(pts, 3)
     )
@@ -98,7 +105,7 @@ def test_restart_with_other_probes_is_refused(tmp_path):
     ).run()
     with pytest.raises(ValueError, match="restart into another output directory"):
         edacsph.Simulation.restart(
-            tmp_path / "hydrostatic_tank_000010.h5",
+            tmp_path / "checkpoints" / "hydrostatic_tank_000010.h5",
             tf=1.0,
             output_dir=tmp_path,
             probes=Probes({"Q": (0.5, 0.1)}),

@@ -44,14 +44,16 @@ def test_xdmf_indexes_every_snapshot_and_field(tmp_path):
 
 
 def test_snapshot_sizes(tmp_path):
-    """Bytes per particle of a 2D snapshot at step 5: the default (restartable, lossless) and a
-    chosen subset in float32, both with the float32 ``points`` the index needs. Mid-run figures:
-    docs/output.md (benchmarks/snapshot_size.py)."""
+    """Bytes per particle at step 5 of a 2D run: its checkpoint (the full state, lossless), its
+    default output snapshot (float32 fields) and a chosen subset in float32, both with the
+    float32 ``points`` the index needs. Mid-run figures: docs/output.md
+    (benchmarks/snapshot_size.py)."""
     scene = cases.get("taylor_green").make(nx=50)
     d1, d2 = tmp_path / "a", tmp_path / "b"
-    edacsph.Simulation(scene, "edac", tf=1e3, max_steps=5, output_dir=d1, pfreq=5).run()
+    info = edacsph.Simulation(scene, "edac", tf=1e3, max_steps=5, output_dir=d1, pfreq=5).run()
     n = len(scene.fluid)
-    full = list_snapshots(d1)[-1].stat().st_size / n
+    full = info.checkpoints[-1].stat().st_size / n
+    view = list_snapshots(d1)[-1].stat().st_size / n
     scene = cases.get("taylor_green").make(nx=50)
     edacsph.Simulation(
         scene,
@@ -64,7 +66,8 @@ def test_snapshot_sizes(tmp_path):
         output_float32=True,
     ).run()
     small = list_snapshots(d2)[-1].stat().st_size / n
-    assert full < 60 and small < 20
+    print(f"bytes per particle: checkpoint {full:.1f}, output {view:.1f}, u,v,p {small:.1f}")
+    assert full < 60 and small < view < full and small < 20
     assert np.isfinite(full)
 
 

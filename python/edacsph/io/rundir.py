@@ -90,6 +90,7 @@ class RunDir:
     def _survey(self, overwrite: bool, upto: int | None) -> dict[int, str]:
         own: dict[int, str] = {}
         others: list[tuple[Path, str]] = []
+        checkpoints: list[tuple[Path, str]] = []  # another run's, in checkpoints/
         for p in list_snapshots(self.directory):
             try:
                 with validate.open_snapshot(p) as f:
@@ -122,15 +123,20 @@ class RunDir:
             except (ValueError, OSError, RuntimeError, KeyError):
                 continue
             if rid != self.run_id and not (rid is None and case == self.legacy_case):
-                others.append((p, case))
-        if others and not overwrite:
-            names = ", ".join(p.name for p, _ in others[:2]) + (", ..." if len(others) > 2 else "")
+                checkpoints.append((p, case))
+        if (others or checkpoints) and not overwrite:
+            listed = others or checkpoints
+            names = ", ".join(p.name for p, _ in listed[:2]) + (", ..." if len(listed) > 2 else "")
+            n_chk = len(checkpoints)
+            what = f"{len(others)} snapshots" + (
+                f" and {n_chk} checkpoint{'s' if n_chk != 1 else ''}" if n_chk else ""
+            )
             raise ValueError(
-                f"output directory {self.directory} holds {len(others)} snapshots of another "
+                f"output directory {self.directory} holds {what} of another "
                 f"run ({names}); choose another directory, or overwrite them (--overwrite; "
                 "Python: overwrite=True)"
             )
-        for p, case in others:
+        for p, case in others + checkpoints:
             p.unlink(missing_ok=True)
             try:
                 (self.directory / f"{validate.check_name(case, 'case')}.xmf").unlink(
