@@ -36,7 +36,11 @@ import record  # benchmarks/record.py, beside this script
 import suite  # benchmarks/suite.py, beside this script
 
 #: edacsph's options for each --rates variant
-RATES = {"16": {}, "24": {"rate_bits": 24}, "f64": {"single_precision_rates": False}}
+RATES = {
+    "16": {"single_precision_rates": True, "rate_bits": 16},
+    "24": {"single_precision_rates": True, "rate_bits": 24},
+    "f64": {"single_precision_rates": False},
+}
 
 
 def window_steps(tend: float, dt: float) -> list[int]:

@@ -20,8 +20,8 @@ from edacsph.cases import taylor_green
 
 VARIANTS = {
     "float64": dict(single_precision_rates=False),
-    "24 bits": dict(rate_bits=24),
-    "16 bits": dict(rate_bits=16),
+    "24 bits": dict(single_precision_rates=True, rate_bits=24),
+    "16 bits": dict(single_precision_rates=True, rate_bits=16),
 }
 
 

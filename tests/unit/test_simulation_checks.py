@@ -62,19 +62,26 @@ def test_nan_and_outside_particles_refused():
 
 def test_blow_up_stops_with_message_and_keeps_last_snapshot(tmp_path):
     """A time step 50x the stable one: the run must stop with a message naming step, time and
-    quantity, and the snapshots written before remain readable."""
+    quantity, and the snapshots and checkpoints written before remain readable."""
     sc = cases.get("poiseuille").make(nx=10, layers=3)
-    sim = edacsph.Simulation(sc, "edac", tf=1e4, output_dir=tmp_path, pfreq=2)
+    sim = edacsph.Simulation(sc, "edac", tf=1e4, output_dir=tmp_path, pfreq=2, checkpoint_every=1)
     sim.dt *= 50
     with pytest.raises(
         edacsph.BlowUpError,
         match=r"blow-up at step \d+, t = .*(non-finite|escaped|outside the box|not finite|beyond)",
-    ):
+    ) as exc:
         sim.run()
     snaps = list_snapshots(tmp_path)
     assert snaps
-    from edacsph.io import read_snapshot
+    from edacsph.io import list_checkpoints, read_snapshot
 
     last = read_snapshot(snaps[-1])
     for arr in last["arrays"]["fluid"].values():
         assert np.isfinite(arr).all()
+    # a checkpoint at every output step before the blow-up, none after: the last good state
+    bad = int(str(exc.value).split("step ")[1].split(",")[0])
+    chk = list_checkpoints(tmp_path)
+    assert [read_snapshot(p)["step"] for p in chk] == list(range(2, bad, 2))
+    for p in chk:
+        for arr in read_snapshot(p)["arrays"]["fluid"].values():
+            assert np.isfinite(arr).all()
