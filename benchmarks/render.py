@@ -120,15 +120,19 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
     ),
     "snapshot_size": (
         "Snapshot and memory size (`snapshot_size.py`)",
-        "Bytes per particle (walls included) of a default, restartable snapshot taken mid-run, of "
-        "the same state written as `--fields u,v,p --float32`, and of the particle columns in "
-        "memory.",
+        "Bytes per particle (walls included), mid-run: of a checkpoint (the full float64 state a "
+        "restart reads) and of the default output snapshot (float32 fields, for viewing); of the "
+        "same state written as `--fields u,v,p --float32`; and of the particle columns in memory. "
+        "Records from before checkpoints give the restartable snapshot of their version as "
+        "snapshot B/p.",
         [
             ("case", "case"),
             ("nx", "nx"),
             ("t", "t"),
             ("scheme", "scheme"),
             ("particles", "particles"),
+            ("checkpoint_B_per_particle", "checkpoint B/p"),
+            ("output_B_per_particle", "output B/p"),
             ("snapshot_B_per_particle", "snapshot B/p"),
             ("view_B_per_particle", "u,v,p float32 B/p"),
             ("memory_B_per_particle", "memory B/p"),

@@ -1,5 +1,6 @@
 """Bytes per particle, per scheme and case: in memory (the particle columns a run allocates) and
-on disk (a default, restartable snapshot taken mid-run, and a compact view).
+on disk, mid-run: a checkpoint (the full float64 state a restart reads), the default output
+snapshot (float32 fields, for viewing) and a compact view (u, v, p in float32).
 
     python benchmarks/snapshot_size.py                 # the default table (markdown on stdout)
     python benchmarks/snapshot_size.py --json out.json   # and a benchmark record (record.py)
@@ -20,7 +21,7 @@ import record  # benchmarks/record.py, beside this script
 
 import edacsph
 from edacsph import cases
-from edacsph.io.hdf5 import list_snapshots
+from edacsph.io.hdf5 import list_checkpoints, list_snapshots
 
 # (case, nx, tf, schemes)
 RUNS = [
@@ -49,14 +50,16 @@ def measure(case: str, nx: int, tf: float, scheme: str) -> dict:
         out["fluid_properties"] = len(scene.fluid.properties)
         if scene.wall is not None:
             out["wall_properties"] = len(scene.wall.properties)
-        last = list_snapshots(full)[-1]
-        out["snapshot_B_per_particle"] = last.stat().st_size / n
-        with h5py.File(last) as f:
-            out["fields"] = {
-                f"{g}/{k}": round(ds.id.get_storage_size() / len(ds), 2) if len(ds) else 0.0
-                for g in f
-                for k, ds in f[g].items()
-            }
+        chk, last = list_checkpoints(full)[-1], list_snapshots(full)[-1]
+        out["checkpoint_B_per_particle"] = chk.stat().st_size / n
+        out["output_B_per_particle"] = last.stat().st_size / n
+        for key, path in (("checkpoint_fields", chk), ("output_fields", last)):
+            with h5py.File(path) as f:
+                out[key] = {
+                    f"{g}/{k}": round(ds.id.get_storage_size() / len(ds), 2) if len(ds) else 0.0
+                    for g in f
+                    for k, ds in f[g].items()
+                }
         # the same state written as a compact view: u, v, p in float32
         sim.output_dir, sim.output_fields, sim.output_float32 = view, ["u", "v", "p"], True
         view.mkdir()
@@ -74,13 +77,16 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     head = record.header("snapshot_size", __file__, argv)
     rows = [measure(*r[:3], s) for r in RUNS for s in r[3]]
-    print("| case | nx | scheme | particles | memory B/p | snapshot B/p | u,v,p float32 B/p |")
-    print("|---|---|---|---|---|---|---|")
+    print(
+        "| case | nx | scheme | particles | memory B/p | checkpoint B/p | output B/p "
+        "| u,v,p float32 B/p |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(
             f"| {r['case']} | {r['nx']} | {r['scheme']} | {r['particles']} | "
-            f"{r['memory_B_per_particle']:.0f} | {r['snapshot_B_per_particle']:.1f} | "
-            f"{r['view_B_per_particle']:.1f} |"
+            f"{r['memory_B_per_particle']:.0f} | {r['checkpoint_B_per_particle']:.1f} | "
+            f"{r['output_B_per_particle']:.1f} | {r['view_B_per_particle']:.1f} |"
         )
     doc = dict(head, data=rows)
     for path in ([args.json] if args.json else []) + ([None] if args.record else []):
