@@ -155,15 +155,15 @@ class Simulation:
                 raise ValueError("output_fields: give at least one property name")
         self.output_fields = output_fields
         self.output_float32 = bool(output_float32)
-        if isinstance(checkpoint_every, bool) or not isinstance(checkpoint_every, int):
+        try:
+            every = None if isinstance(checkpoint_every, bool) else operator.index(checkpoint_every)
+        except TypeError:
+            every = None
+        if every is None or every < 0:
             raise ValueError(
                 f"checkpoint_every must be a non-negative integer, got {checkpoint_every!r}"
             )
-        if checkpoint_every < 0:
-            raise ValueError(
-                f"checkpoint_every must be a non-negative integer, got {checkpoint_every!r}"
-            )
-        self.checkpoint_every = checkpoint_every
+        self.checkpoint_every = int(every)
         self._last_checkpoint: int | None = None
         self.xdmf = bool(xdmf)
         self.t = 0.0
