@@ -131,9 +131,10 @@ def test_cavity_windows_score_the_suites_window(
         assert r["status"] == "ok" and sorted(r["windows"]) == ["0.5", "1.0"]
         assert all(math.isfinite(w["rms"]) and w["rms"] > 0 for w in r["windows"].values())
     cav = next(r for r in suite_run[1]["runs"] if r["case"] == "cavity")
-    rates16 = next(r for r in runs if r["rates"] == "16")
-    assert rates16["windows"]["1.0"]["rms"] == cav["errors"]["rms"]  # bitwise: same run, same steps
-    assert rates16["windows"]["0.5"]["rms"] != cav["errors"]["rms"]
+    # the suite runs with the default float64 rates: bitwise the same run, same steps
+    f64 = next(r for r in runs if r["rates"] == "f64")
+    assert f64["windows"]["1.0"]["rms"] == cav["errors"]["rms"]
+    assert f64["windows"]["0.5"]["rms"] != cav["errors"]["rms"]
     assert doc["meta"]["pysph"] is None and doc["meta"]["nx"] == [10]
 
 
