@@ -791,6 +791,14 @@ CATALOGUE: list[Entry] = [
         "pfreq must be a positive",
     ),
     E(
+        "run-checkpoint-every",
+        "Simulation",
+        "checkpoint_every = -1",
+        _sim(checkpoint_every=-1),
+        ValueError,
+        "checkpoint_every must be a non-negative integer",
+    ),
+    E(
         "run-maxsteps",
         "Simulation",
         "negative max_steps",
@@ -1485,6 +1493,12 @@ CLI_CATALOGUE = [
         ["run", "taylor_green", "--nx", "20", "--dt", "0.11", "--tf", "100", "--no-plots", "-q"],
         3,
         "blow-up at step 2, t = 0.22",
+    ),
+    (
+        "cli-rate-bits",
+        ["run", "taylor_green", "--rate-bits", "30"],
+        2,
+        "expected an integer in [2, 24]",
     ),
     (
         "cli-restart-missing",

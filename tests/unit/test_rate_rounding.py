@@ -123,3 +123,34 @@ def test_carried_rates_are_float64_by_default(tmp_path, scheme):
     for prop in rounded.scheme.rounded_rates(2):
         v = rounded.scene.fluid[prop]
         np.testing.assert_array_equal(v, _nearest_with_bits(v, 16), err_msg=prop)
+
+
+def test_cli_rate_bits_and_float64_output(tmp_path, capsys):
+    """--rate-bits N rounds the carried rates (the checkpoint records and holds them so); a
+    restart accepts the same value and refuses another; --no-float32 writes float64 output
+    snapshots, still not restartable."""
+    import h5py
+
+    from edacsph import cli
+    from edacsph.io import list_checkpoints, list_snapshots, read_snapshot
+
+    d = tmp_path / "r"
+    argv = ["run", "couette", "--nx", "8", "--pfreq", "2", "--no-plots", "-q"]
+    assert cli.main([*argv, "--max-steps", "4", "--rate-bits", "12", "-d", str(d)]) == 0
+    chk = list_checkpoints(d)[-1]
+    snap = read_snapshot(chk)
+    assert snap["numerics"]["single_precision_rates"] is True
+    assert snap["numerics"]["rate_bits"] == 12
+    au = snap["arrays"]["fluid"]["au"]
+    assert au.dtype == np.float32 and np.array_equal(au, _nearest_with_bits(au, 12))
+    again = [*argv, "--max-steps", "6", "--restart-file", str(chk), "-d", str(d)]
+    assert cli.main([*again, "--rate-bits", "12"]) == 0
+    capsys.readouterr()
+    assert cli.main([*again, "--rate-bits", "16"]) == cli.EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "--rate-bits cannot change on restart" in err and "12-bit rates" in err
+    assert err.count("\n") == 1
+    d2 = tmp_path / "f64"
+    assert cli.main([*argv, "--max-steps", "2", "--no-float32", "-d", str(d2)]) == 0
+    with h5py.File(list_snapshots(d2)[-1]) as f:
+        assert f["fluid/u"].dtype == np.float64 and f.attrs["restartable"] == 0
