@@ -1,5 +1,6 @@
-"""The carried rates are rounded to float32 values of `rate_bits` significant bits (default 16):
-checked against an independent NumPy rounding, and the option's contract."""
+"""The carried rates stay float64 by default; `single_precision_rates=True` rounds them to float32
+values of `rate_bits` significant bits (16 unless given): checked against an independent NumPy
+rounding, and the option's contract."""
 
 from __future__ import annotations
 
@@ -69,7 +70,12 @@ def test_rate_bits_option(tmp_path):
         edacsph.Simulation(scene, "edac-tv", tf=0.0, rate_bits=True)
     assert edacsph.Simulation(scene, "edac-tv", tf=0.0, rate_bits=np.int64(12)).rate_bits == 12
     sim = edacsph.Simulation(
-        cases.get("taylor_green").make(nx=8), "edac-tv", tf=1e3, max_steps=3, rate_bits=24
+        cases.get("taylor_green").make(nx=8),
+        "edac-tv",
+        tf=1e3,
+        max_steps=3,
+        single_precision_rates=True,
+        rate_bits=24,
     )
     sim.run()
     assert sim.params["rate_bits"] == 24
@@ -88,3 +94,63 @@ def test_integrator_refuses_scalars_that_share_columns():
         with pytest.raises(ValueError, match="shares a column"):
             sim.system.pec_predict(1e-4, bad)
     np.testing.assert_array_equal(sim.scene.fluid["p"], before)
+
+
+@pytest.mark.parametrize("scheme", ["edac", "edac-tv", "tvf", "wcsph"])
+def test_carried_rates_are_float64_by_default(tmp_path, scheme):
+    """A run's carried rates are not rounded unless asked: some are not float32 values, and its
+    checkpoint stores them in float64; with rounding asked, all are 16-bit float32 values."""
+    sim = edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10), scheme, tf=1e3, max_steps=3, output_dir=tmp_path
+    )
+    assert sim.single_precision_rates is False and sim.params["single_precision_rates"] is False
+    sim.run()
+    import h5py
+
+    with h5py.File(sim.info.checkpoints[-1]) as f:
+        for prop in sim.scheme.rounded_rates(2):
+            v = sim.scene.fluid[prop]
+            assert not np.array_equal(v, v.astype(np.float32)), prop
+            assert f["fluid"][prop].dtype == np.float64, prop
+    rounded = edacsph.Simulation(
+        cases.get("taylor_green").make(nx=10),
+        scheme,
+        tf=1e3,
+        max_steps=3,
+        single_precision_rates=True,
+    )
+    rounded.run()
+    for prop in rounded.scheme.rounded_rates(2):
+        v = rounded.scene.fluid[prop]
+        np.testing.assert_array_equal(v, _nearest_with_bits(v, 16), err_msg=prop)
+
+
+def test_cli_rate_bits_and_float64_output(tmp_path, capsys):
+    """--rate-bits N rounds the carried rates (the checkpoint records and holds them so); a
+    restart accepts the same value and refuses another; --no-float32 writes float64 output
+    snapshots, still not restartable."""
+    import h5py
+
+    from edacsph import cli
+    from edacsph.io import list_checkpoints, list_snapshots, read_snapshot
+
+    d = tmp_path / "r"
+    argv = ["run", "couette", "--nx", "8", "--pfreq", "2", "--no-plots", "-q"]
+    assert cli.main([*argv, "--max-steps", "4", "--rate-bits", "12", "-d", str(d)]) == 0
+    chk = list_checkpoints(d)[-1]
+    snap = read_snapshot(chk)
+    assert snap["numerics"]["single_precision_rates"] is True
+    assert snap["numerics"]["rate_bits"] == 12
+    au = snap["arrays"]["fluid"]["au"]
+    assert au.dtype == np.float32 and np.array_equal(au, _nearest_with_bits(au, 12))
+    again = [*argv, "--max-steps", "6", "--restart-file", str(chk), "-d", str(d)]
+    assert cli.main([*again, "--rate-bits", "12"]) == 0
+    capsys.readouterr()
+    assert cli.main([*again, "--rate-bits", "16"]) == cli.EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "--rate-bits cannot change on restart" in err and "12-bit rates" in err
+    assert err.count("\n") == 1
+    d2 = tmp_path / "f64"
+    assert cli.main([*argv, "--max-steps", "2", "--no-float32", "-d", str(d2)]) == 0
+    with h5py.File(list_snapshots(d2)[-1]) as f:
+        assert f["fluid/u"].dtype == np.float64 and f.attrs["restartable"] == 0

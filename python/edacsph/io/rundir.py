@@ -15,7 +15,7 @@ import os
 from pathlib import Path
 
 from . import validate
-from .hdf5 import list_snapshots
+from .hdf5 import list_checkpoints, list_snapshots
 from .xdmf import entry_from_file
 
 LOCK_NAME = ".edacsph.lock"
@@ -90,6 +90,7 @@ class RunDir:
     def _survey(self, overwrite: bool, upto: int | None) -> dict[int, str]:
         own: dict[int, str] = {}
         others: list[tuple[Path, str]] = []
+        checkpoints: list[tuple[Path, str]] = []  # another run's, in checkpoints/
         for p in list_snapshots(self.directory):
             try:
                 with validate.open_snapshot(p) as f:
@@ -110,14 +111,32 @@ class RunDir:
                 continue  # unreadable: neither this run's nor a run's we could recognise
             if upto is None or step <= upto:
                 own[step] = entry
-        if others and not overwrite:
-            names = ", ".join(p.name for p, _ in others[:2]) + (", ..." if len(others) > 2 else "")
+        for p in list_checkpoints(self.directory):  # checkpoints/: never indexed
+            try:
+                with validate.open_snapshot(p) as f:
+                    if "format_version" not in f.attrs or "case" not in f.attrs:
+                        continue  # not an edacsph file: left alone
+                    rid = f.attrs.get("run_id")
+                    rid = rid.decode() if isinstance(rid, bytes) else rid
+                    case = f.attrs["case"]
+                    case = case.decode() if isinstance(case, bytes) else str(case)
+            except (ValueError, OSError, RuntimeError, KeyError):
+                continue
+            if rid != self.run_id and not (rid is None and case == self.legacy_case):
+                checkpoints.append((p, case))
+        if (others or checkpoints) and not overwrite:
+            listed = others or checkpoints
+            names = ", ".join(p.name for p, _ in listed[:2]) + (", ..." if len(listed) > 2 else "")
+            n_chk = len(checkpoints)
+            what = f"{len(others)} snapshots" + (
+                f" and {n_chk} checkpoint{'s' if n_chk != 1 else ''}" if n_chk else ""
+            )
             raise ValueError(
-                f"output directory {self.directory} holds {len(others)} snapshots of another "
+                f"output directory {self.directory} holds {what} of another "
                 f"run ({names}); choose another directory, or overwrite them (--overwrite; "
                 "Python: overwrite=True)"
             )
-        for p, case in others:
+        for p, case in others + checkpoints:
             p.unlink(missing_ok=True)
             try:
                 (self.directory / f"{validate.check_name(case, 'case')}.xmf").unlink(
