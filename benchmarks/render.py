@@ -138,6 +138,19 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("memory_B_per_particle", "memory B/p"),
         ],
     ),
+    "hash_runs": (
+        "Bitwise hashes of every scheme variant across a change (`hash_runs.py`)",
+        "Short runs of each scheme and option set, hashed over every property, before and after a "
+        "change of the core, in the default build (FMA contraction on) and with "
+        "`-DEDACSPH_FP_CONTRACT=off` (every result rounded as the source is written).",
+        [
+            ("run", "run"),
+            ("fp_contract_fast", "default build"),
+            ("fp_contract_off", "fp-contract=off"),
+            ("fast_before", "hash before"),
+            ("fast_after", "hash after"),
+        ],
+    ),
     "wait_policy": (
         "Waiting threads: 1 and 2 threads, spinning and sleeping (`wait_policy.py`)",
         "Taylor-Green, edac-tv: particle-steps per second (millions) per OpenMP wait policy, each "
