@@ -502,21 +502,23 @@ class Simulation:
         return {**self.numerics, **self.scene.params}
 
     # -- output --------------------------------------------------------------------------------
-    def write(self) -> Path | None:
-        """Write an output snapshot of the current state (for viewing: the fields
-        ``output_fields``, float32 unless ``output_float32=False``; not restartable) and add it
-        to the XDMF index. Returns its path, or None without an output directory."""
-        if self.output_dir is None:
-            return None
+    def _claim_output(self) -> None:
+        """The output directory prepared and held by this run before a file is written into it
+        (set or changed after construction; or released when an earlier run() ended)."""
         self.output_dir = Path(self.output_dir)
-        path = self.output_dir / snapshot_name(self.scene.case, self.step_count)
-        sc = self.scene
         if self._rundir is None or self._rundir.directory != self.output_dir:
-            self._prepare_output()  # output_dir set or changed after construction
-        elif not self._rundir.locked:  # released when an earlier run() ended: claim it again
+            self._prepare_output()
+        elif not self._rundir.locked:
             self._rundir.claim(overwrite=self.overwrite, upto=-1)
+
+    def _write_file(self, path: Path, what: str, **how: Any) -> dict[str, dict[str, int]]:
+        """Write the current state to ``path`` (``how``: write_snapshot's fields, float32,
+        restartable, points, kind); an OSError becomes OutputError naming ``what``. Returns the
+        layout written (bytes per value of each dataset)."""
+        sc = self.scene
         layout: dict[str, dict[str, int]] = {}
         try:
+            path.parent.mkdir(exist_ok=True)
             write_snapshot(
                 path,
                 t=self.t,
@@ -528,32 +530,51 @@ class Simulation:
                 scheme_options=self.scheme.options(),
                 numerics=self.numerics,
                 arrays=sc.arrays(),
-                constants=dict(h=float(self.numerics["h"])) if self.output_fields is None else None,
                 extra_attrs=dict(
                     lo=np.asarray(sc.lo),
                     hi=np.asarray(sc.hi),
                     periodic=np.asarray(sc.periodic, dtype=np.int8),
                     run_id=self.run_id,
                 ),
-                fields=(
-                    self.scheme.snapshot_layout(sc.dim)
-                    if self.output_fields is None
-                    else self.output_fields
-                ),
-                float32=self.output_float32,
-                restartable=False,  # the state a restart needs is the checkpoints' job
                 layout=layout,
-                points=self.xdmf,  # the index's geometry: not needed without an index
-                kind=OUTPUT,
+                **how,
             )
-            counts = {name: len(pa) for name, pa in sc.arrays().items()}
-            entry = snapshot_entry(
-                path.name,
-                self.t,
-                self.step_count,
-                sc.dim,
-                {name: (counts[name], layout[name]) for name in layout},
-            )
+        except OSError as exc:
+            raise OutputError(
+                f"could not write {what} {path} at step {self.step_count}, t = {self.t:.6g}: "
+                f"{exc.strerror or exc}"
+            ) from None
+        return layout
+
+    def write(self) -> Path | None:
+        """Write an output snapshot of the current state (for viewing: the fields
+        ``output_fields``, float32 unless ``output_float32=False``; not restartable) and add it
+        to the XDMF index. Returns its path, or None without an output directory."""
+        if self.output_dir is None:
+            return None
+        self._claim_output()
+        sc = self.scene
+        path = self.output_dir / snapshot_name(sc.case, self.step_count)
+        selected = self.output_fields is not None
+        layout = self._write_file(
+            path,
+            "snapshot",
+            constants=None if selected else dict(h=float(self.numerics["h"])),
+            fields=self.output_fields if selected else self.scheme.snapshot_layout(sc.dim),
+            float32=self.output_float32,
+            restartable=False,  # the state a restart needs is the checkpoints' job
+            points=self.xdmf,  # the index's geometry: not needed without an index
+            kind=OUTPUT,
+        )
+        counts = {name: len(pa) for name, pa in sc.arrays().items()}
+        entry = snapshot_entry(
+            path.name,
+            self.t,
+            self.step_count,
+            sc.dim,
+            {name: (counts[name], layout[name]) for name in layout},
+        )
+        try:
             self._index.add(self.step_count, entry)
             if self.xdmf:
                 self._index.write()
@@ -573,44 +594,18 @@ class Simulation:
         listed in the XDMF index. Returns its path, or None without an output directory."""
         if self.output_dir is None:
             return None
-        self.output_dir = Path(self.output_dir)
-        if self._rundir is None or self._rundir.directory != self.output_dir:
-            self._prepare_output()
-        elif not self._rundir.locked:
-            self._rundir.claim(overwrite=self.overwrite, upto=-1)
+        self._claim_output()
         sc = self.scene
-        folder = checkpoint_dir(self.output_dir)
-        path = folder / snapshot_name(sc.case, self.step_count)
-        try:
-            folder.mkdir(exist_ok=True)
-            write_snapshot(
-                path,
-                t=self.t,
-                step=self.step_count,
-                dim=sc.dim,
-                scheme=self.scheme.name,
-                case=sc.case,
-                params=sc.params,
-                scheme_options=self.scheme.options(),
-                numerics=self.numerics,
-                arrays=sc.arrays(),
-                constants=dict(h=float(self.numerics["h"])),
-                extra_attrs=dict(
-                    lo=np.asarray(sc.lo),
-                    hi=np.asarray(sc.hi),
-                    periodic=np.asarray(sc.periodic, dtype=np.int8),
-                    run_id=self.run_id,
-                ),
-                fields=self.scheme.snapshot_layout(sc.dim),
-                restartable=True,
-                points=False,  # read by restarts only, which take x, y (z)
-                kind=CHECKPOINT,
-            )
-        except OSError as exc:
-            raise OutputError(
-                f"could not write checkpoint {path} at step {self.step_count}, t = {self.t:.6g}: "
-                f"{exc.strerror or exc}"
-            ) from None
+        path = checkpoint_dir(self.output_dir) / snapshot_name(sc.case, self.step_count)
+        self._write_file(
+            path,
+            "checkpoint",
+            constants=dict(h=float(self.numerics["h"])),
+            fields=self.scheme.snapshot_layout(sc.dim),
+            restartable=True,
+            points=False,  # read by restarts only, which take x, y (z)
+            kind=CHECKPOINT,
+        )
         self._last_checkpoint = self.step_count
         self.info.checkpoints.append(path)
         return path
