@@ -665,7 +665,12 @@ class Simulation:
         """
         with self._claim():
             self._check_layout()
-            return self._run()
+            try:
+                return self._run()
+            except BaseException:
+                # a failed run releases its folder (its files stay): the next run may take it
+                self.close()
+                raise
 
     def _run(self) -> RunInfo:
         n = len(self.scene.fluid)

@@ -85,3 +85,22 @@ def test_blow_up_stops_with_message_and_keeps_last_snapshot(tmp_path):
     for p in chk:
         for arr in read_snapshot(p)["arrays"]["fluid"].values():
             assert np.isfinite(arr).all()
+
+
+def test_a_failed_run_releases_its_output_folder(tmp_path):
+    """A blow-up used to leave the folder locked by the dead Simulation, so a second run into it
+    in the same process was refused even with overwrite=True."""
+    scene = edacsph.cases.get("taylor_green").make(nx=10)
+    sim = edacsph.Simulation(scene, "edac-tv", tf=1.0, output_dir=tmp_path, max_steps=5)
+    scene.fluid.u[3] = np.nan
+    with pytest.raises(edacsph.BlowUpError):
+        sim.run()
+    again = edacsph.Simulation(
+        edacsph.cases.get("taylor_green").make(nx=10),
+        "edac-tv",
+        tf=1.0,
+        output_dir=tmp_path,
+        max_steps=2,
+        overwrite=True,
+    )
+    assert again.run().steps == 2
