@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import math
 import operator
 import threading
@@ -239,7 +240,6 @@ class Simulation:
         self._attach_writers(probes, writers)
 
     @classmethod
-    @_validate.restart_errors
     def restart(
         cls, path: str | Path, *, tf: float, output_dir: str | Path | None = None, **kwargs: Any
     ) -> Simulation:
@@ -252,6 +252,25 @@ class Simulation:
         be those the file records. The result at any later step is bitwise that of the
         uninterrupted run. Snapshots of format 2 (parameters merged) are read too.
         """
+        own = set(inspect.signature(cls.__init__).parameters) - {"self", "scene", "scheme"}
+        foreign = sorted(k for k in kwargs if k not in own or k.startswith("_"))
+        if foreign:
+            raise ValueError(
+                f"{path}: a restart takes the scheme and its options from the checkpoint; "
+                f"{', '.join(foreign)} cannot be given (the run's own settings, such as pfreq or "
+                "threads, can)"
+            )
+        scene, template, settings, snap = cls._from_checkpoint(path)
+        return cls(
+            scene, template, tf=tf, output_dir=output_dir, _restart=snap, **settings, **kwargs
+        )
+
+    @classmethod
+    @_validate.restart_errors
+    def _from_checkpoint(cls, path: str | Path) -> tuple[Scene, Any, dict[str, Any], dict]:
+        """The scene, the scheme, the run's settings (dt, carried-rate precision) and the
+        contents of a checkpoint: what the file says, each checked (a value of the wrong type is
+        a ValueError naming the file, not a traceback)."""
         from .io.hdf5 import read_snapshot
         from .particles import ParticleArray
 
@@ -298,18 +317,13 @@ class Simulation:
             scene.params = _scene_params_of_merged(params, bound.p)
             bound = template.configured(scene)
         _check_numerics(path, numerics, bound.p)
-        return cls(
-            scene,
-            template,
-            tf=tf,
+        settings = dict(
             dt=float(numerics["dt"]),
-            output_dir=output_dir,
             single_precision_rates=bool(numerics.get("single_precision_rates", False)),
             # format-2 snapshots written before rate_bits carried plain float32 rates
             rate_bits=int(numerics.get("rate_bits", 24)),
-            _restart=snap,
-            **kwargs,
         )
+        return scene, template, settings, snap
 
     # -- set-up --------------------------------------------------------------------------------
     def _round_rates(self) -> None:

@@ -404,3 +404,19 @@ def test_cli_restart_accepts_the_same_command_where_h_is_a_multiple_of_dx(
         assert rc == cli.EXIT_BAD_INPUT and err.count("\n") == 1, err
         for w in words:
             assert w in err, (w, err)
+
+
+def test_restart_reports_program_errors_as_they_are(tmp_path):
+    """A scheme option given to restart is refused as such (the checkpoint fixes the scheme),
+    not reported as a scheme-object misuse or a damaged file."""
+    scene = cases.get("taylor_green").make(nx=10)
+    sim = edacsph.Simulation(scene, "edac-tv", tf=1.0, output_dir=tmp_path, max_steps=2)
+    sim.run()
+    chk = sim.info.checkpoints[-1]
+    with pytest.raises(
+        ValueError,
+        match="takes the scheme and its options from the checkpoint; edac_alpha cannot be given",
+    ) as err:
+        edacsph.Simulation.restart(chk, tf=1.0, edac_alpha=0.3)
+    assert "cannot restart from this snapshot" not in str(err.value)
+    assert edacsph.Simulation.restart(chk, tf=1.0, pfreq=7).pfreq == 7
