@@ -405,3 +405,19 @@ def test_second_simulation_in_one_process(tmp_path):
         _tg_run(d, overwrite=True)
     first.close()
     assert len(_tg_run(d, overwrite=True).info.snapshots) == 3
+
+
+@pytest.mark.parametrize("case,key", [("hydrostatic_tank", "H"), ("duct", "fx")])
+def test_case_numbers_in_a_snapshot_are_checked(tmp_path, case, key):
+    """The numbers a case's errors and figures read from a snapshot's params are checked when
+    it is read (they were checked only for the first five cases)."""
+    scene = edacsph.cases.get(case).make(nx=6)
+    sim = edacsph.Simulation(scene, "edac", tf=1.0, output_dir=tmp_path, max_steps=1)
+    sim.run()
+    path = sim.info.snapshots[-1]
+    with h5py.File(path, "r+") as f:
+        params = json.loads(f.attrs["params"])
+        params[key] = "1.0"
+        f.attrs["params"] = json.dumps(params)
+    with pytest.raises(ValueError, match=f"params {key} = '1.0' is not a"):
+        read_snapshot(path)

@@ -186,6 +186,9 @@ _CASE_PARAMS = {
     "poiseuille": {"L", "Re", "fx", "umax"},
     "cavity": {"L", "Re"},
     "dam_break": {"W", "H", "tank", "gravity"},
+    "hydrostatic_tank": {"W", "H", "gravity"},
+    "duct": {"L", "Re", "fx", "umax", "t_steady"},
+    "dam_break_3d": {"H", "gravity"},
 }
 
 
