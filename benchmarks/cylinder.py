@@ -93,6 +93,8 @@ def main(argv: list[str] | None = None) -> int:
     sim = Simulation(
         scene, a.scheme, tf=a.tf, writers=[wake, forces], **case.scheme_options(a.scheme)
     )
+    # the header names the commit and machine the run started on
+    r = rec.header("cylinder", "benchmarks/cylinder.py", argv) if a.record else None
     t0 = time.perf_counter()
     stopped = None
     try:
@@ -109,8 +111,7 @@ def main(argv: list[str] | None = None) -> int:
         P["D"], P["U"], a.re,
     )  # fmt: skip
     print(f"end t = {sim.t:.3f}: {e}; {fs}; mass balance {mb}; {wall:.0f} s")
-    if a.record:
-        r = rec.header("cylinder", "benchmarks/cylinder.py", argv)
+    if r is not None:
         r["conditions"] = "1 thread, nice 10" + (f"; {stopped}" if stopped else "")
         last = wake.rows[-5:]
         r["table"] = [

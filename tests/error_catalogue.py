@@ -200,6 +200,13 @@ def _resized(tmp):
     sim.run()
 
 
+def _stale_stage(tmp):
+    scene = _channel()
+    sim = edacsph.Simulation(scene, "edac", tf=0.01)
+    scene.fluid.resize(len(scene.fluid) - 5)
+    sim.scheme.evaluate(sim.system, sim.t)  # a stage called past Simulation.run's checks
+
+
 def _replaced(tmp):
     scene = _tg()
     sim = edacsph.Simulation(scene, "edac-tv", tf=0.01)
@@ -1187,6 +1194,14 @@ CATALOGUE: list[Entry] = [
         _resized,
         ValueError,
         "the wall array was resized from",
+    ),
+    E(
+        "stage-stale-lists",
+        "System stages",
+        "a stage called on the core's System after the fluid array was resized",
+        _stale_stage,
+        ValueError,
+        "neighbour lists are stale: built for .* fluid and .* wall particles",
     ),
     E(
         "run-replaced",

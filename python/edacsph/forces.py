@@ -8,8 +8,13 @@ evaluation (pressure, viscosity, artificial viscosity: whatever terms act on wal
 
 summed in C++ per wall particle over its fluid neighbours in a fixed order
 (``System.reduce_wall_forces``), then per body over its particles in index order: bitwise the
-same for any thread count. ``F = F_p + F_v``: ``F_p`` is the part along grad W (the pressure
-terms, and artificial viscosity where on), ``F_v`` the rest (the viscous terms). The moment is
+same for any thread count. ``F = F_p + F_v``: ``F_p`` is the part of the pressure terms (and
+artificial viscosity where on), ``F_v`` the rest (the viscous terms). Where a scheme's pressure
+term is no pair force (edac-tv's pressure shifted by each particle's neighbour average, edac-c's
+difference form p_j - p_i: both leave a uniform pressure unfelt, so their fluid-wall pairs do
+not carry the pressure a wall holds), ``F_p`` comes from the symmetric form of the same pressures
+instead (edac-tv: the unshifted inter-particle averaged form; edac-c: Monaghan's), and the total
+is ``F_p + F_v``; the fluid's own equation is unchanged. The moment is
 about the body's reference point (which moves with a moving body): M = sum_k (x_k - x_ref) x F_k.
 The sample at a step holds the forces of that step's rate evaluation (the midpoint state of the
 PEC schemes, the end of the step for TVF's kick-drift-kick); the sample at t = 0 those of the
@@ -32,7 +37,6 @@ from __future__ import annotations
 
 import json
 import os
-import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -45,13 +49,6 @@ __all__ = ["Forces", "read_forces", "body_forces", "CSV_NAME", "H5_NAME", "FORCE
 
 CSV_NAME = "forces.csv"
 H5_NAME = "forces.h5"
-
-#: schemes whose pressure term is not a sum of equal and opposite pair forces: the force on a body
-#: found as the reaction of its fluid-wall pairs then misses or adds pressure
-NOT_PAIR_PRESSURE = {
-    "edac-tv": "its momentum equation subtracts each particle's neighbour-averaged pressure",
-    "edac-c": "its pressure gradient is in difference form (p_j - p_i)",
-}
 
 #: the wall columns the core fills (total, then the pressure part), by dimension
 FORCE_COLUMNS = {2: ("fx", "fy", "fpx", "fpy"), 3: ("fx", "fy", "fz", "fpx", "fpy", "fpz")}
@@ -142,14 +139,6 @@ class Forces(SeriesWriter):
             if n == "wall" and not sc.n_static_walls():
                 raise ValueError("forces: the scene has no unnamed walls ('wall')")
         self.names = names
-        why = NOT_PAIR_PRESSURE.get(sim.scheme.name)
-        if why:
-            warnings.warn(
-                f"forces under {sim.scheme.name}: {why}, so the pressure part of the forces on "
-                "bodies (and the totals) is not the physical one; the viscous part is. Take "
-                "forces with edac, tvf or wcsph.",
-                stacklevel=2,
-            )
         self._rho0 = float(sc.params["rho0"])
         self._coef: dict[str, float] = {}
         ax = "xyz"[: sc.dim]

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import math
 
 import numpy as np
@@ -288,16 +287,9 @@ def test_channel_walls_carry_the_body_force(scheme):
     scene = c.make(nx=10)
     scene.name_walls("top", lambda x: x[:, 1] > 0.5)
     forces = Forces(every=50, bodies=["wall", "top"])
-    # edac-tv's pressure term is no pair force: its bodies' pressure forces are flagged
-    flagged = (
-        pytest.warns(UserWarning, match="edac-tv: .* not the physical one; the viscous part is")
-        if scheme == "edac-tv"
-        else contextlib.nullcontext()
-    )
-    with flagged:
-        Simulation(
-            scene, scheme, tf=100.0, writers=[forces], **cases.scheme_options("poiseuille", scheme)
-        ).run()
+    Simulation(
+        scene, scheme, tf=100.0, writers=[forces], **cases.scheme_options("poiseuille", scheme)
+    ).run()
     tab = forces.table()
     body = float(np.sum(scene.fluid.m)) * scene.g[0]
     walls = tab["wall_fx"][-1] + tab["top_fx"][-1]
@@ -387,3 +379,45 @@ def test_restart_continues_forces_csv(tmp_path):
     assert list(full) == list(cont)
     for c in full:
         assert np.array_equal(full[c], cont[c]), c
+
+
+def closed_box(nx: int = 10, g: float = 1.0):
+    """A 1 x 0.5 box full of fluid at rest under gravity g, walled all round (no free surface),
+    the pressure hydrostatic from 0 at the lid; the lid named ``lid``, the rest ``wall``."""
+    from edacsph import Scene, wall_layers
+
+    dx, W, H, rho0 = 1.0 / nx, 1.0, 0.5, 1.0
+    pts = lattice([0.0, 0.0], [W, H], dx)
+    p = rho0 * g * (H - pts[:, 1])
+    fluid = ParticleArray("fluid", x=pts[:, 0], y=pts[:, 1], m=rho0 * dx * dx, rho=rho0, p=p)
+    wx, wy = wall_layers([0.0, 0.0], [W, H], dx, layers=4).T
+    wall = ParticleArray("wall", x=wx, y=wy, m=rho0 * dx * dx, rho=rho0)
+    lo, hi = [-4 * dx, -4 * dx], [W + 4 * dx, H + 4 * dx]
+    params = dict(rho0=rho0, nu=0.05, U=math.sqrt(g * H), g=[0.0, -g])
+    scene = Scene("closed_box", 2, lo, hi, [False, False], dx, fluid, wall, params)
+    scene.name_walls("lid", lambda x: x[:, 1] > H)
+    return scene
+
+
+@pytest.mark.parametrize("scheme", ["edac", "edac-tv", "edac-c"])
+def test_walls_carry_the_weight_of_a_closed_box_under_the_edac_schemes(scheme):
+    """Fluid at rest under gravity in a closed box, nx = 10, the first 20 steps: the walls carry
+    the fluid's weight through their pressure part. A scheme whose momentum pressure term is no
+    pair force (edac-tv's shifted pressure, edac-c's difference form) gets the force on walls from
+    a symmetric form, which a hydrostatic field loads as the weight; the shifted or difference
+    form itself would put almost nothing on the walls."""
+    scene = closed_box()
+    forces = Forces(every=5, bodies=["wall", "lid"])
+    sim = Simulation(scene, scheme, tf=1.0, max_steps=20, writers=[forces])
+    sim.run()
+    tab = forces.table()
+    weight = float(np.sum(scene.fluid.m)) * 1.0
+    down = tab["wall_fpy"] + tab["lid_fpy"]  # the pressure part on every wall
+    assert np.abs(down / weight + 1).max() < 0.05
+    total = tab["wall_fy"] + tab["lid_fy"]
+    assert np.abs(total / weight + 1).max() < 0.05
+    # the parts add up to the total
+    for c in ("x", "y"):
+        assert np.allclose(
+            tab[f"wall_fp{c}"] + tab[f"wall_fv{c}"], tab[f"wall_f{c}"], rtol=0, atol=1e-12
+        )

@@ -122,3 +122,24 @@ def test_empty_fluid_refused(scheme):
     sc.fluid.resize(0)
     with pytest.raises(ValueError, match="fluid array 'fluid' has no particles: nothing to run"):
         edacsph.Simulation(sc, scheme, tf=0.1)
+
+
+@pytest.mark.parametrize("scheme", ["edac", "edac-tv", "edac-c", "tvf", "wcsph"])
+@pytest.mark.parametrize("which", ["fluid", "wall"])
+def test_stages_refuse_lists_of_a_resized_array(scheme, which):
+    """Stages called straight on the core's System after an array was resized (bypassing
+    Simulation.run's own check) refuse in one line instead of indexing past the array; after
+    update_neighbors they run again."""
+    sc = cases.get("poiseuille").make(nx=10, layers=4)
+    sim = edacsph.Simulation(sc, scheme, tf=0.05, **cases.scheme_options("poiseuille", scheme))
+    sim.run()
+    pa = getattr(sc, which)
+    for n in (len(pa) - 7, len(pa) + 5):
+        pa.resize(n)
+        with pytest.raises(ValueError, match="neighbour lists are stale: built for"):
+            sim.scheme.evaluate(sim.system, sim.t)
+        with pytest.raises(ValueError, match="neighbour lists are stale"):
+            sim.system.wall_bc([0.0, 0.0], False)
+        sim.system.walls_changed()
+        sim.system.update_neighbors(False)
+        sim.system.wall_bc([0.0, 0.0], False)

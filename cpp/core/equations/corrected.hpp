@@ -15,6 +15,7 @@
 #include <cmath>
 
 #include "../sph/pair_term.hpp"
+#include "momentum.hpp"
 
 namespace edacsph::eq {
 
@@ -129,8 +130,12 @@ struct CorrectionColumns {
 template <int D>
 struct CorrectedPressure {
   static constexpr unsigned kOutputs = out::kRaw, kFactors = factor::kMRho | factor::kInvRho;
-  static constexpr bool kWallSources = true;
+  static constexpr bool kWallSources = true, kPressureTerm = true;
   CorrectionColumns<D> L;
+
+  // p_j - p_i cancels a uniform pressure in each pair, so the wall pairs are not the force on
+  // the wall: that comes from Monaghan's symmetric form (pair_term.hpp).
+  MonaghanPressure force_form() const { return {}; }
 
   struct State {
     eq::Sym3 L;

@@ -85,6 +85,14 @@ struct IpaPressureTerm {
     const double pw = wall_pushes_only ? std::max(d.p, 0.0) : d.p;
     return {SHIFT ? d.p - pa : d.p, SHIFT ? pw - pa : pw, pa};
   }
+  // The shifted pressures cancel a uniform pressure in each pair, so their wall pairs are not the
+  // force on the wall: that comes from the unshifted form (pair_term.hpp).
+  auto force_form() const {
+    if constexpr (SHIFT)
+      return IpaPressureTerm<false>{wall_pushes_only, nullptr};
+    else
+      return *this;
+  }
   template <class Q>
   EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
     const double pj = SHIFT ? q.pj() - st.pa : q.pj();

@@ -94,12 +94,8 @@ struct ArtificialStress {
   }
 };
 
-// Term: (u^_i - u_i) . grad p_i in dp_i/dt (tv_pressure_advection above), over fluid and wall
-// sources (a wall's Adami pressure completes the gradient at a wall).
-struct TvPressureAdvection {
-  static constexpr unsigned kOutputs = out::kPressureRate, kFactors = factor::kMRho | factor::kUhat;
-  static constexpr bool kWallSources = true;
-
+// The destination's u^_i - u_i, the State of the terms in u^ - u below.
+struct TransportDifference {
   struct State {
     double w0, w1, w2;  // u^_i - u_i (w2 unused in 2D)
   };
@@ -108,6 +104,14 @@ struct TvPressureAdvection {
     const std::size_t i = d.i;
     return {c.fluid.uhat[0][i] - d.u0, c.fluid.uhat[1][i] - d.u1, c.fluid.uhat[D - 1][i] - d.u2};
   }
+};
+
+// Term: (u^_i - u_i) . grad p_i in dp_i/dt (tv_pressure_advection above), over fluid and wall
+// sources (a wall's Adami pressure completes the gradient at a wall).
+struct TvPressureAdvection : TransportDifference {
+  static constexpr unsigned kOutputs = out::kPressureRate, kFactors = factor::kMRho | factor::kUhat;
+  static constexpr bool kWallSources = true;
+
   template <class Q>
   EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
     const double wg = Q::dim == 3 ? st.w0 * q.g0 + st.w1 * q.g1 + st.w2 * q.g2 : st.w0 * q.g0 + st.w1 * q.g1;
@@ -117,18 +121,10 @@ struct TvPressureAdvection {
 
 // Term: -u_i div(u^ - u)_i in du_i/dt (tv_divergence above), over fluid sources (a wall has no
 // transport velocity), as ArtificialStress.
-struct TvDivergenceCorrection {
+struct TvDivergenceCorrection : TransportDifference {
   static constexpr unsigned kOutputs = out::kRaw, kFactors = factor::kMRho | factor::kUhat;
   static constexpr bool kWallSources = false;
 
-  struct State {
-    double w0, w1, w2;  // u^_i - u_i (w2 unused in 2D)
-  };
-  template <int D>
-  EDACSPH_INLINE State begin(const Dest<D>& d, const RowContext<D>& c) const {
-    const std::size_t i = d.i;
-    return {c.fluid.uhat[0][i] - d.u0, c.fluid.uhat[1][i] - d.u1, c.fluid.uhat[D - 1][i] - d.u2};
-  }
   template <class Q>
   EDACSPH_INLINE void pair(const Q& q, const State& st, Entry& e) const {
     constexpr int D = Q::dim;

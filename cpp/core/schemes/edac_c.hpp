@@ -102,6 +102,7 @@ void gradient_pass(System<D>& sys, const K& kern, bool shift, double inv_Wdx, do
   const double *mf = f.data("m"), *rf = f.data("rho"), *pf = f.data("p");
   const double *mw = w.data("m"), *rw = w.data("rho"), *pw = w.data("p");
   GradientColumns<D> out(f);
+  const NeighborList &ff = sys.ff(), &fw = sys.fw();
   for_each_particle(f.size(), [&](std::size_t i) {
     const Vec<D> xi = load<D>(xf, i);
     const Vec<D> ui = load<D>(uf, i);
@@ -121,12 +122,12 @@ void gradient_pass(System<D>& sys, const K& kern, bool shift, double inv_Wdx, do
         s[b] += ws * q.xij[b];
       }
     };
-    for_each_pair(box, sys.ff(), i, xi, xf, [&](const Pair<D>& q) {
+    for_each_pair(box, ff, i, xi, xf, [&](const Pair<D>& q) {
       const auto j = static_cast<std::size_t>(q.j);
       add(q, mf[j] / rf[j], load<D>(uf, j), pf[j]);
     });
     if (walls)
-      for_each_pair(box, sys.fw(), i, xi, xw, [&](const Pair<D>& q) {
+      for_each_pair(box, fw, i, xi, xw, [&](const Pair<D>& q) {
         const auto j = static_cast<std::size_t>(q.j);
         add(q, mw[j] / rw[j], load<D>(uw, j), pw[j]);
       });

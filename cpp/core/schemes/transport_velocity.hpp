@@ -44,8 +44,9 @@ void average_pressure(System<D>& sys) {
   double* pavg = f.data("pavg");
   const bool walls = sys.has_wall();
   const double* pw = walls ? sys.wall().data("p") : p;
+  const NeighborList &ff = sys.ff(), &fw = sys.fw();
   for_each_particle_rows(f.size(), [&](std::size_t i, RowScratch& rs) {
-    const auto nbr = fluid_wall_rows<1>(rs, sys.ff(), sys.fw(), walls, i);
+    const auto nbr = fluid_wall_rows<1>(rs, ff, fw, walls, i);
     pavg[i] = average_pressure_of(nbr.fluid, nbr.wall, p, pw, nbr.fields[0]);
   });
 }

@@ -164,8 +164,10 @@ OpenExchange apply_open_boundaries(System<D>& sys, const K& kern, const OpenPara
   // 2. buffer values from the fluid, each row its own (reads fluid rows only, writes buffer rows)
   const Box<D>& box = sys.box();
   const auto xs = f.cpositions();
-  const NeighborList& nl = sys.ff();
-  const bool lists = nl.offsets.size() == n + 1 && !sys.fluid_changed();
+  // stale lists (rows just exchanged): the buffer keeps its values until the next update
+  const bool lists = sys.lists_current();
+  const NeighborList none;
+  const NeighborList& nl = lists ? sys.ff() : none;
   const double rc = P.rho0 * P.c0;
   for_each_particle(n, [&](std::size_t i) {
     const int k = static_cast<int>(tag[i]) - 1;  // checked above

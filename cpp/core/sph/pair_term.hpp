@@ -10,6 +10,12 @@
 // q is a PairView: the pair's geometry, the source j and the destination, with Q::fluid telling a
 // fluid source from a wall one at compile time.
 //
+// Forces on walls (System::capture_wall_forces) split the momentum a wall gives the fluid into its
+// pressure part and the rest. The pressure part is that of the pressure terms: those adding to
+// grad W, or declaring kPressureTerm = true. A pressure term whose wall pairs are not the physical
+// pressure force (a shifted or difference-form gradient, which a uniform pressure leaves at zero)
+// names the term that is, `force_form()`, and the wall forces take their pressure part from it.
+//
 // The driver assembles an entry's contributions per output as a fixed expression,
 //   momentum   s grad_i W_ij + v (u_i - uv_j) [+ raw]      (uv: the ghost velocity of a wall)
 //   transport  b grad_i W_ij
@@ -23,6 +29,7 @@
 
 #include <array>
 #include <cstddef>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -139,6 +146,35 @@ struct HasBegin<
     T, D, C, std::void_t<decltype(std::declval<const T&>().begin(std::declval<const D&>(), std::declval<const C&>()))>>
     : std::true_type {};
 }  // namespace detail
+
+namespace detail {
+template <class T, class = void>
+struct IsPressureTerm : std::bool_constant<(T::kOutputs & out::kGradW) != 0> {};
+template <class T>
+struct IsPressureTerm<T, std::void_t<decltype(T::kPressureTerm)>> : std::bool_constant<T::kPressureTerm> {};
+template <class T, class = void>
+struct HasForceForm : std::false_type {};
+template <class T>
+struct HasForceForm<T, std::void_t<decltype(std::declval<const T&>().force_form())>> : std::true_type {};
+// a force form other than the term itself
+template <class T, bool = HasForceForm<T>::value>
+struct HasOwnForceForm : std::false_type {};
+template <class T>
+struct HasOwnForceForm<T, true>
+    : std::bool_constant<!std::is_same_v<std::decay_t<decltype(std::declval<const T&>().force_form())>, T>> {};
+}  // namespace detail
+
+// The terms that give a term's share of the pressure force on walls: its force_form(), itself for
+// another pressure term, none for the rest.
+template <class T>
+auto force_terms_of(const T& t) {
+  if constexpr (detail::HasForceForm<T>::value)
+    return std::make_tuple(t.force_form());
+  else if constexpr (detail::IsPressureTerm<T>::value)
+    return std::make_tuple(t);
+  else
+    return std::tuple<>();
+}
 
 // A term's State for destination d: its begin(d, c), or NoState.
 template <class T, int D>

@@ -39,6 +39,12 @@ template <class... T>
 constexpr unsigned outputs_of(bool wall) {
   return (0u | ... | ((!wall || T::kWallSources) ? T::kOutputs : 0u));
 }
+template <class Tuple>
+struct TupleTerms;
+template <class... T>
+struct TupleTerms<std::tuple<T...>> {
+  static constexpr unsigned wall_outputs = outputs_of<T...>(true), factors = (0u | ... | T::kFactors);
+};
 
 // The layout of the per-entry buffers and sums: momentum, transport, XSPH (D fields each), ap,
 // arho (one each), those present only.
@@ -102,22 +108,21 @@ Source<D> source_of(const ParticleArray<D>& a, bool fluid, const FactorColumns<D
   return s;
 }
 
-// One term's pair function, for the sources it acts on.
-template <class T, class Q, class S>
+// One term's pair function, for the sources it acts on; PRESSURE: pressure terms only.
+template <bool PRESSURE, class T, class Q, class S>
 EDACSPH_INLINE inline void apply_term(const T& term, const Q& q, const S& st, Entry& e) {
-  if constexpr (Q::fluid || T::kWallSources) pair_term(term, q, st, e);
+  if constexpr ((Q::fluid || T::kWallSources) && (!PRESSURE || IsPressureTerm<T>::value)) pair_term(term, q, st, e);
 }
 
 // Evaluate every term for one entry and write the entry's assembled contributions at t.
-// GRAD: only the grad W part of the momentum (the pressure terms: wall forces, System::capture_wall_forces).
-template <int D, unsigned O, class L, bool GRAD = false, class Q, class Terms, class States, std::size_t... I>
+// PRESSURE: the momentum of the pressure terms alone (wall forces, System::capture_wall_forces).
+template <int D, unsigned O, class L, bool PRESSURE = false, class Q, class Terms, class States, std::size_t... I>
 EDACSPH_INLINE inline void entry_terms(const Q& q, const Terms& terms, const States& st, double* const* F,
                                        std::size_t t, std::index_sequence<I...>) {
   Entry e;
-  (apply_term(std::get<I>(terms), q, std::get<I>(st), e), ...);
+  (apply_term<PRESSURE>(std::get<I>(terms), q, std::get<I>(st), e), ...);
   if constexpr (L::mom) {
-    constexpr bool S = (O & out::kGradW) != 0, V = !GRAD && (O & out::kVelocity) != 0,
-                   R = !GRAD && (O & out::kRaw) != 0;
+    constexpr bool S = (O & out::kGradW) != 0, V = !PRESSURE && (O & out::kVelocity) != 0, R = (O & out::kRaw) != 0;
     // one component: s g + v dv [+ raw] (scalars, not arrays: GCC vectorises no loop with an aggregate in it)
     auto mom = [&](double g, double dv, double raw) EDACSPH_INLINE {
       double m = 0.0;
@@ -156,9 +161,14 @@ EDACSPH_INLINE inline void entry_terms(const Q& q, const Terms& terms, const Sta
 template <int D, class K, class... T>
 void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const std::tuple<T...>& terms) {
   constexpr unsigned OF = detail::outputs_of<T...>(false), OW = detail::outputs_of<T...>(true);
-  constexpr unsigned FAC = (0u | ... | T::kFactors);
+  // the terms of the pressure force on walls, when some pressure term's own pairs are not it
+  const auto fterms = std::apply([](const auto&... t) { return std::tuple_cat(force_terms_of(t)...); }, terms);
+  using FT = detail::TupleTerms<std::decay_t<decltype(fterms)>>;
+  constexpr bool kForceForm = (detail::HasOwnForceForm<T>::value || ...);
+  constexpr unsigned FAC = (0u | ... | T::kFactors) | (kForceForm ? FT::factors : 0u);
   using L = detail::FieldLayout<D, OF>;
   static_assert(L::n > 0, "run_terms: the terms add to no output");
+  static_assert(!kForceForm || (FT::wall_outputs & ~out::kMomentum) == 0, "force forms add to momentum only");
   constexpr auto seq = std::index_sequence_for<T...>{};
 
   auto& f = sys.fluid();
@@ -189,43 +199,72 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
     return v;
   }();
 
-  // One entry of a row, for the fluid (FL) or the wall sources; GRAD: the grad W part only.
-  auto entry = [&](auto fl, auto grad, const Source<D>& s, const Dest<D>& d, const auto& st, double* const* F,
-                   std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+  // One pair's view, for the fluid (FL) or the wall sources.
+  auto view = [&](auto fl, const Source<D>& s, const Dest<D>& d, std::size_t j, double x0, double x1, double x2,
+                  double r2, double r) EDACSPH_INLINE {
     constexpr bool FL = decltype(fl)::value;
     const double Fr = kern.F(r);  // grad_i W_ij = Fr x_ij
     const double uj0 = s.u[0][j], uj1 = s.u[1][j], uj2 = s.u[D - 1][j];
     double uv0 = uj0, uv1 = uj1, uv2 = uj2;
     if constexpr (!FL) uv0 = s.uv[0][j], uv1 = s.uv[1][j], uv2 = s.uv[D - 1][j];
-    const PairView<D, K, FL> q{kern,       s,          d,          j,          x0,
-                               x1,         x2,         r2,         r,          Fr,
-                               Fr * r2,    Fr * x0,    Fr * x1,    Fr * x2,    1.0 / (r2 + eta2),
-                               d.u0 - uj0, d.u1 - uj1, d.u2 - uj2, d.u0 - uv0, d.u1 - uv1,
-                               d.u2 - uv2};
-    detail::entry_terms<D, FL ? OF : OW, L, decltype(grad)::value>(q, terms, st, F, t, seq);
+    return PairView<D, K, FL>{kern,       s,          d,          j,          x0,
+                              x1,         x2,         r2,         r,          Fr,
+                              Fr * r2,    Fr * x0,    Fr * x1,    Fr * x2,    1.0 / (r2 + eta2),
+                              d.u0 - uj0, d.u1 - uj1, d.u2 - uj2, d.u0 - uv0, d.u1 - uv1,
+                              d.u2 - uv2};
+  };
+  // One entry of a row, for the fluid (FL) or the wall sources; PRESSURE: the pressure terms only.
+  auto entry = [&](auto fl, auto pressure, const Source<D>& s, const Dest<D>& d, const auto& st, double* const* F,
+                   std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
+    constexpr bool FL = decltype(fl)::value;
+    const auto q = view(fl, s, d, j, x0, x1, x2, r2, r);
+    detail::entry_terms<D, FL ? OF : OW, L, decltype(pressure)::value>(q, terms, st, F, t, seq);
+  };
+  // One wall entry of the force-form terms (fst: their States).
+  auto force_entry = [&](const Dest<D>& d, const auto& fst, double* const* F, std::size_t t, std::size_t j, double x0,
+                         double x1, double x2, double r2, double r) EDACSPH_INLINE {
+    const auto q = view(std::false_type{}, sw, d, j, x0, x1, x2, r2, r);
+    detail::entry_terms<D, FT::wall_outputs, L>(
+        q, fterms, fst, F, t, std::make_index_sequence<std::tuple_size_v<std::decay_t<decltype(fterms)>>>{});
   };
 
+  const NeighborList& ff = sys.ff();
+  const NeighborList& fw = sys.fw();
   // Wall forces (System::capture_wall_forces): the wall row's momentum entries times m_i, in full,
-  // then again with the grad W part alone (a second pass over the row, only when capturing).
+  // then again with the pressure terms alone (a second pass over the row, only when capturing).
+  // With a force form (pair_term.hpp), the pressure part is a third pass of the force-form terms,
+  // and the total is the rest plus that pressure part.
   const bool capture = walls && sys.capturing_wall_forces();
   if (capture) sys.prepare_pair_forces();
   std::array<double*, 2 * D> pf{};
   if (capture)
     for (int k = 0; k < 2 * D; ++k) pf[k] = sys.pair_force(k);
-  auto capture_row = [&](double* const* F, const PaddedRow& rw, std::size_t i, double mi, auto&& grad_pass) {
-    const std::size_t e0 = static_cast<std::size_t>(sys.fw().offsets[i]);
+  auto capture_row = [&](double* const* F, const PaddedRow& rw, std::size_t i, double mi, auto&& pressure_pass,
+                         auto&& force_pass) {
+    const std::size_t e0 = static_cast<std::size_t>(fw.offsets[i]);
     for (int a = 0; a < D; ++a)
       for (std::size_t t = 0; t < rw.n; ++t) pf[a][e0 + t] = mi * F[L::kMom + a][t];
-    grad_pass();
-    for (int a = 0; a < D; ++a)
-      for (std::size_t t = 0; t < rw.n; ++t) pf[D + a][e0 + t] = mi * F[L::kMom + a][t];
+    pressure_pass();
+    if constexpr (kForceForm) {
+      for (int a = 0; a < D; ++a)
+        for (std::size_t t = 0; t < rw.n; ++t) pf[a][e0 + t] -= mi * F[L::kMom + a][t];
+      force_pass();
+      for (int a = 0; a < D; ++a)
+        for (std::size_t t = 0; t < rw.n; ++t) {
+          const double fp = mi * F[L::kMom + a][t];
+          pf[a][e0 + t] += fp;
+          pf[D + a][e0 + t] = fp;
+        }
+    } else {
+      (void)force_pass;
+      for (int a = 0; a < D; ++a)
+        for (std::size_t t = 0; t < rw.n; ++t) pf[D + a][e0 + t] = mi * F[L::kMom + a][t];
+    }
   };
   // Rows by blocks of 64, shared out by affinity with stealing (AffineBlocks, parallel.hpp) rather
   // than split statically, which makes every call wait for the slower thread.
   constexpr std::size_t kRowBlock = 64;
   AffineBlocks blocks(static_cast<std::int64_t>((nf + kRowBlock - 1) / kRowBlock));
-  const NeighborList& ff = sys.ff();
-  const NeighborList& fw = sys.fw();
 #pragma omp parallel
   {
     if constexpr ((FAC & (factor::kInvRho | factor::kMRho | factor::kPRho2 | factor::kV2 | factor::kTensileR)) != 0) {
@@ -271,13 +310,24 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
           sums.add(F, rw);
           if constexpr (L::mom)
             if (capture)
-              capture_row(F, rw, i, sf.m[i], [&] {
-                row_simd(box, rw, xi, xw,
-                         [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
-                             EDACSPH_INLINE {
-                               entry(std::false_type{}, std::true_type{}, sw, d, st, F, t, j, x0, x1, x2, r2, r);
-                             });
-              });
+              capture_row(
+                  F, rw, i, sf.m[i],
+                  [&] {
+                    row_simd(box, rw, xi, xw,
+                             [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
+                                 EDACSPH_INLINE {
+                                   entry(std::false_type{}, std::true_type{}, sw, d, st, F, t, j, x0, x1, x2, r2, r);
+                                 });
+                  },
+                  [&] {
+                    if constexpr (kForceForm) {
+                      const auto fst = std::apply(
+                          [&](const auto&... t) { return std::make_tuple(begin_term(t, d, ctx)...); }, fterms);
+                      row_simd(box, rw, xi, xw,
+                               [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
+                                   EDACSPH_INLINE { force_entry(d, fst, F, t, j, x0, x1, x2, r2, r); });
+                    }
+                  });
         }
         if constexpr (L::mom)
           for (int a = 0; a < D; ++a) au[a][i] = sums.total(L::kMom + a) + g[a];

@@ -79,10 +79,29 @@ class System {
   double h() const { return h_; }
   double radius() const { return radius_; }
 
-  const NeighborList& ff() const { return ff_; }
-  const NeighborList& fw() const { return fw_; }
-  const NeighborList& wf() const { return wf_; }
-  const NeighborList& ww() const { return ww_; }
+  // The lists, checked against the arrays (check_lists): take them once per stage, outside
+  // parallel regions.
+  const NeighborList& ff() const { return check_lists(), ff_; }
+  const NeighborList& fw() const { return check_lists(), fw_; }
+  const NeighborList& wf() const { return check_lists(), wf_; }
+  const NeighborList& ww() const { return check_lists(), ww_; }
+
+  // Throws unless the lists were built for the arrays as they are now: a stage on lists built for
+  // other particle counts (an array resized from Python, rows replaced by an open boundary) would
+  // index past the arrays. Every stage calls it before its loops.
+  bool lists_current() const {
+    return builds_ > 0 && !fluid_changed_ && built_nf_ == fluid_->size() && built_nw_ == (wall_ ? wall_->size() : 0);
+  }
+  void check_lists() const {
+    if (lists_current()) return;
+    const std::size_t nw = wall_ ? wall_->size() : 0;
+    if (builds_ == 0) throw InputError("neighbour lists are not built: call update_neighbors before any stage");
+    if (fluid_changed_ || built_nf_ != fluid_->size() || built_nw_ != nw)
+      throw InputError("neighbour lists are stale: built for " + std::to_string(built_nf_) + " fluid and " +
+                       std::to_string(built_nw_) + " wall particles, the arrays now hold " +
+                       std::to_string(fluid_->size()) + " and " + std::to_string(nw) +
+                       (fluid_changed_ ? " (fluid rows replaced)" : "") + ": call update_neighbors first");
+  }
 
   // Wrap fluid positions into the box on periodic axes.
   void wrap_fluid() {
@@ -120,7 +139,8 @@ class System {
     forces_ready_ = false;  // captured forces belong to the fluid-wall list they were captured on
     if (skin_ > 0.0) {
       // particles created or removed: the kept lists hold the old numbering
-      const bool rebuild = !lists_valid_ || fluid_changed_ || wrap_and_check_displacement();
+      const bool rebuild = !lists_valid_ || fluid_changed_ || built_nf_ != fluid_->size() ||
+                           built_nw_ != (wall_ ? wall_->size() : 0) || wrap_and_check_displacement();
       if (rebuild) {
         rebuild_lists(true, false, ffv_, fwv_);
         const auto x = fluid_->cpositions();
@@ -262,7 +282,7 @@ class System {
   // captured forces of their entries, summed per wall particle in the order of the fluid rows.
   // False (columns untouched) when no evaluation captured them since the last list update.
   bool reduce_wall_forces() {
-    if (!has_wall()) return false;
+    if (!has_wall() || !lists_current()) return false;
     static constexpr std::array<const char*, 6> names{"fx", "fy", "fz", "fpx", "fpy", "fpz"};
     for (int a = 0; a < D; ++a)
       for (int part = 0; part < 2; ++part)
@@ -309,6 +329,7 @@ class System {
   template <class K>
   void wall_normals(const K& kern) {
     if (!has_wall() || normals_ready_) return;
+    check_lists();
     if (ww_.offsets.size() != wall_->size() + 1)
       throw InputError("wall_normals: the wall lists are not built (call update_neighbors first)");
     auto& w = *wall_;
@@ -331,6 +352,7 @@ class System {
   // after update_neighbors(.., true) the fluid-fluid sums found there are used (once).
   template <class K>
   void number_density(const K& kern, bool set_rho, bool wall_sigma = true) {
+    check_lists();
     auto& f = *fluid_;
     const auto xf = f.cpositions();
     double* sig = f.data("sigma");
@@ -370,6 +392,7 @@ class System {
   template <class K>
   void wall_bc(const K& kern, const Vec<D>& g, bool clamp_p) {
     if (!has_wall()) return;
+    check_lists();
     auto& f = *fluid_;
     auto& w = *wall_;
     const auto xf = f.cpositions();
@@ -417,7 +440,7 @@ class System {
       build_neighbor_list(fcells_, true, ff);
     }
     if (has_wall()) {
-      if (!walls_built_) {
+      if (!walls_built_ || ww_.offsets.size() != wall_->size() + 1) {  // a resized wall: rebuilt too
         wcells_.build(box_, rl, wall_->cpositions(), wall_->size());
         build_neighbor_list(wcells_, true, ww_);
         walls_built_ = true;
@@ -432,6 +455,8 @@ class System {
       fw.offsets.assign(fluid_->size() + 1, 0);
     }
     ++builds_;
+    built_nf_ = fluid_->size();
+    built_nw_ = wall_ ? wall_->size() : 0;
     lists_valid_ = true;
   }
 
@@ -480,6 +505,7 @@ class System {
   double skin_ = 0.0;
   bool lists_valid_ = false;  // lists with a skin: built, and no wall changed since
   std::int64_t builds_ = 0;
+  std::size_t built_nf_ = 0, built_nw_ = 0;  // the array sizes the lists were built for
   static constexpr std::array<const char*, 3> kRefNames{"x_nl", "y_nl", "z_nl"};
   std::vector<double> ff_sigma_;  // fluid-fluid sum_j W_ij found by update_neighbors(.., true)
   bool ff_sigma_ready_ = false;
