@@ -673,7 +673,7 @@ class Simulation:
             raise ValueError(
                 f"scheme {self.scheme.name!r} cannot run inlets and outlets (it evolves density "
                 "with an equation of state, which would undo the pressure the buffers set); use "
-                "'edac' or 'edac-tv'"
+                "'edac', 'edac-tv' or 'edac-c'"
             )
         radius = self.scheme.kernel.radius(self.numerics["h"])
         zones = ob.check_zones(sc, sc.open_boundaries, radius)

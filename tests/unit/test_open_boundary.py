@@ -45,10 +45,12 @@ def test_uniform_inflow_reproduced_in_plain_channel():
     assert np.abs(f.v[fluid]).max() < 0.03
 
 
-def test_parabolic_inflow_reproduced_between_plates():
-    # plane Poiseuille at the inlet: the profile is a steady solution, and the fluid keeps it
+@pytest.mark.parametrize("scheme", ["edac", "edac-c"])
+def test_parabolic_inflow_reproduced_between_plates(scheme):
+    # plane Poiseuille at the inlet: the profile is a steady solution, and the fluid keeps it;
+    # the inlet's particles keep it exactly (edac-c's shift leaves them alone)
     scene = open_channel(nx=10, length=1.0, U=1.0, nu=0.1, profile="parabolic", walls=True)
-    _run(scene, 150, scheme="edac")
+    _run(scene, 150, scheme=scheme)
     f = scene.fluid
     near = (f["ob_zone"] == 0) & (f.x < 0.3)
     ue = 1.0 - (2 * f.y[near] - 1.0) ** 2
@@ -97,7 +99,7 @@ def test_full_rebuild_after_exchange():
     assert len(off) == len(scene.fluid) + 1
 
 
-@pytest.mark.parametrize("scheme", ["edac-tv", "edac"])
+@pytest.mark.parametrize("scheme", ["edac-tv", "edac", "edac-c"])
 def test_restart_exact_with_changed_counts(tmp_path, scheme):
     def scene():
         return open_channel(nx=8, length=1.0, U=1.0, nu=0.1, profile="parabolic", walls=True)

@@ -22,6 +22,7 @@
 
 #include "../equations/corrected.hpp"
 #include "../equations/edac.hpp"
+#include "../sph/open_boundary.hpp"
 #include "../sph/rate_driver.hpp"
 #include "params.hpp"
 
@@ -198,7 +199,10 @@ void edac_c_shift(System<D>& sys, const K& kern, const EdacCParams& P) {
   auto x = f.positions();
   auto u = mcols<D>(f, ParticleArray<D>::velocity_names);
   double* p = f.data("p");
+  // inlet and outlet buffers (open_boundary.hpp) keep the state their zone sets
+  const double* zone = f.has(OpenNames<D>::zone) ? f.data(OpenNames<D>::zone) : nullptr;
   for_each_particle(n, [&](std::size_t i) {
+    if (zone && zone[i] != 0.0) return;
     double dp = 0.0;
     for (int a = 0; a < D; ++a) {
       double du = 0.0;

@@ -178,7 +178,7 @@ auto force_terms_of(const T& t) {
 
 // A term's State for destination d: its begin(d, c), or NoState.
 template <class T, int D>
-EDACSPH_INLINE auto begin_term(const T& t, const Dest<D>& d, const RowContext<D>& c) {
+EDACSPH_INLINE inline auto begin_term(const T& t, const Dest<D>& d, const RowContext<D>& c) {
   if constexpr (detail::HasBegin<T, Dest<D>, RowContext<D>>::value)
     return t.begin(d, c);
   else

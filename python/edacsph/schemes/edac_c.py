@@ -64,6 +64,9 @@ class EDACC(Scheme):
     name = "edac-c"
     #: the default h/dx over the kernel's usual one
     SUPPORT = 1.2
+    # the buffers set u and p (the pressure is evolved, not from an equation of state), and the
+    # shift leaves them where their zone puts them
+    open_boundaries = True
     restart_fluid = ("ap",)
     derived_fluid = ("rho",)
     OPTIONS = (
@@ -158,6 +161,8 @@ class EDACC(Scheme):
         system.wall_bc(p["g"], False)
         system.edac_c_gradients(params)
         system.edac_c_rates(params)
+        if self.after_rates is not None:
+            self.after_rates(system)
 
     _SCALARS = [("p", "ap", "p0")]
 
