@@ -22,9 +22,9 @@ def tg(nx=20, **kw):
 
 @pytest.mark.parametrize("scheme", ["edac-tv", "edac", "wcsph", "tvf"])
 def test_periodic_blow_up_at_100x_dt_is_stopped(scheme):
-    """Taylor-Green (periodic: nothing escapes) at 100x the stable step diverges to |u| ~ 1e21
-    and p ~ 1e120 while staying finite; the guard must stop it, naming quantity and particle,
-    long before the values leave float32."""
+    """Taylor-Green (periodic: nothing escapes) at 100x the stable step diverges by many orders
+    of magnitude while staying finite, so a check for non-finite values alone would miss it; the
+    guard must stop it, naming quantity and particle, long before the values leave float32."""
     scene = tg()
     sim = edacsph.Simulation(scene, scheme, tf=1e9, max_steps=200)
     sim.dt *= 100
@@ -130,8 +130,9 @@ def test_cli_blow_up_exit_3(tmp_path):
 
 @pytest.mark.parametrize("scheme,lost", [("wcsph", True), ("edac", True), ("edac-tv", False)])
 def test_cli_says_when_the_flow_is_lost(tmp_path, scheme, lost):
-    """Taylor-Green at nx = 30 to t = 0.5: WCSPH and plain EDAC lose the vortex (decay error
-    0.82 and 0.77, against 0.04 for EDAC-TV); the last line says so and names edac-tv."""
+    """Taylor-Green at nx = 30 to t = 0.5: WCSPH and plain EDAC lose the vortex (most of its
+    peak speed, where EDAC-TV's decay error is a few per cent); the last line says so and names
+    edac-tv."""
     proc = subprocess.run(
         [
             sys.executable,

@@ -93,9 +93,11 @@ def test_forces_obey_newtons_third_law():
 
 def test_tank_bottom_carries_the_weight():
     """The hydrostatic tank, nx = 10, t in [1.5, 2]: the mean vertical force on the bottom
-    within 3 % of the fluid's weight (measured 0.07 %; 0.5 % at nx = 20), the side walls' within
-    3 % of it (measured 0.07 %: friction only); the side walls' thrusts cancel and are within
-    10 % of rho g H^2 / 2 = 0.125 (measured 0.1134; 0.1181 at nx = 20)."""
+    within 3 % of the fluid's weight, the side walls' within 3 % of it (friction only); the side
+    walls' thrusts cancel and are within 10 % of rho g H^2 / 2 = 0.125. The bottom's bound is far
+    above its error at this resolution; the side thrust falls short of rho g H^2 / 2 by most of
+    its 10 % at nx = 10 and by less at nx = 20 (benchmarks/results/README.md, "Forces on walls
+    and bodies")."""
     scene = tank()
     scene.name_walls("left", lambda x: x[:, 0] < 0.5)
     forces = Forces(every=5, bodies=["bottom", "left", "wall"])
@@ -282,7 +284,9 @@ def test_free_body_turns_on_its_own_path():
 @pytest.mark.parametrize("scheme", ["edac-tv", "wcsph"])
 def test_channel_walls_carry_the_body_force(scheme):
     """Poiseuille flow at nx = 10, steady at t = 100: the walls' shear force (viscous part)
-    balances the body force on the fluid, M f, within 0.1 % (measured 5.5e-5, 5.3e-5)."""
+    balances the body force on the fluid, M f, within 0.1 %: at steady state the two balance
+    exactly but for what is left of the transient, and the bound is over ten times the imbalance
+    either scheme leaves at t = 100."""
     c = cases.get("poiseuille")
     scene = c.make(nx=10)
     scene.name_walls("top", lambda x: x[:, 1] > 0.5)
@@ -332,9 +336,10 @@ def test_cli_records_forces_of_scenes_with_bodies():
 @pytest.mark.slow
 def test_floating_box_settles_near_archimedes(tmp_path):
     """examples/floating_box.py at nx = 20, t = 20: the fluid's force carries the box's weight
-    within 1 %, it has nearly stopped (measured 4e-5 m/s) and its draft is Archimedes' 0.05
-    within 2 % (measured 0.0498; the tank's viscosity damps the approach heavily: at t = 6 it is
-    still sinking at 7e-4 m/s, 0.018 short)."""
+    within 1 %, it has nearly stopped and its draft is Archimedes' 0.05 within 2 %; the run's
+    values are well inside these bounds (benchmarks/results/README.md, "Forces on walls and
+    bodies"). The tank's viscosity damps the approach heavily, hence t = 20: well before it the
+    box is still sinking, short of its draft."""
     import sys
     from pathlib import Path
 

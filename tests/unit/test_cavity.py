@@ -1,12 +1,11 @@
 """The lid-driven cavity case, its Ghia reference data and the analysis package.
 
 The run test uses nx = 20 with edac-tv (as the reference implementation's EDAC cavity), stopped at
-t = 4 and averaged over the five snapshots t = 3.0, 3.25, ..., 4.0. Measured on this build
-(one thread; results do not depend on the thread count): against Ghia et al. at Re = 100, over the
-interior tabulated points, max |u - u_G| = 0.051, max |v - v_G| = 0.053, RMS over both lines 0.031.
-The flow is not fully steady by t = 4 at this resolution (the same run to t = 10 settles at
-max 0.06, RMS 0.020, the u error near the lid dominating); the bounds below (max 0.07, RMS 0.04)
-hold the t = 4 numbers with a margin of about 30 %.
+t = 4 and averaged over the five snapshots t = 3.0, 3.25, ..., 4.0, against Ghia et al. at
+Re = 100 over the interior tabulated points (results do not depend on the thread count). The flow
+is not fully steady by t = 4 at this resolution (the u error near the lid dominates); the bounds
+(max 0.07, RMS 0.04) sit about 30 % above this run's errors. Finer, longer runs:
+benchmarks/results/README.md, "Lid-driven cavity against Ghia et al.".
 """
 
 from __future__ import annotations
@@ -114,7 +113,7 @@ def test_interpolation_constant_is_exact_everywhere():
 
 def test_interpolation_linear_near_exact_inside():
     """Shepard interpolation of a linear field on a lattice: exact but for the kernel's lattice
-    first-moment error (measured 2.0e-5 here, |grad f| = 3.4, dx = 0.05, h = dx)."""
+    first-moment error (|grad f| = 3.4, dx = 0.05, h = dx; the bound is about five times it)."""
     pts, vol = _lattice_field()
     q = 0.25 + 0.5 * np.random.default_rng(2).random((200, 2))
     f = lambda p: 2.0 + 3.0 * p[:, 0] - 1.5 * p[:, 1]  # noqa: E731

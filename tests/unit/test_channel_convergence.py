@@ -1,19 +1,13 @@
 """EDAC against the start-up series solutions of Poiseuille and Couette flow: three resolutions,
 one time in the transient (t = 2) and steady state (t = 100); each asserts an error bound at
-every resolution and an observed order of convergence.
+every resolution and an observed order of convergence (journal form, eta = 0.01, quintic h = dx,
+3 wall layers; max |u - u_exact| / U). The steady errors at nx = 10 and 20 beside PySPH's:
+benchmarks/results/README.md, "Speed and accuracy against PySPH".
 
-Measured (journal form, eta = 0.01, quintic h = dx, 3 wall layers), max |u - u_exact| / U:
-
-    case        t    nx=10     nx=20     nx=40     order 10->40
-    poiseuille  2    9.80e-3   3.15e-3   9.47e-4   1.68
-    poiseuille  100  2.02e-2   9.99e-3   7.27e-3   0.74
-    couette     2    2.64e-2   7.22e-3   2.99e-3   1.57
-    couette     100  4.63e-4   2.51e-4   1.38e-4   0.87
-
-The steady Poiseuille error is held back by the regulariser eta h^2 in F_ij/(r^2 + eta h^2): it
-weakens the viscous term by about 1 % at the nearest neighbours, independent of resolution.
-With eta = 1e-4 the same runs give 1.46e-2, 4.10e-3, 1.25e-3 (order 1.77); that check and the
-seed form are in tests/validation (pytest -m slow).
+The steady errors converge at below first order: the regulariser eta h^2 in
+F_ij/(r^2 + eta h^2) weakens the viscous term by about 1 % at the nearest neighbours, independent
+of resolution. With eta = 1e-4 the steady Poiseuille error converges at nearly second order; that
+check and the seed form are in tests/validation (pytest -m slow).
 """
 
 from __future__ import annotations
@@ -26,7 +20,8 @@ from conftest import run_channel_errors
 RESOLUTIONS = (10, 20, 40)
 TIMES = (2.0, 100.0)
 
-# Bounds: the measured errors above with a 25 % margin; minimum observed orders likewise.
+# Bounds: this code's errors at each resolution with a 25 % margin, so a regression trips them
+# and round-off or compiler differences do not; minimum orders about a fifth below the observed.
 BOUNDS = {
     ("poiseuille", 2.0): (0.0123, 0.0040, 0.0012),
     ("poiseuille", 100.0): (0.0253, 0.0125, 0.0091),

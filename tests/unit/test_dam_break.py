@@ -38,7 +38,8 @@ def test_reference_data_shipped():
 @pytest.mark.parametrize("form", ["journal", "seed"])
 def test_edac_front_follows_experiment(form):
     """nx = 10 (200 fluid particles) to t = 0.4 (T = 1.77): the front is within 10 % of
-    Koshizuka & Oka's. Measured: 5.96 % (journal), 7.2 % (seed); at T = 1.33 1.1 % and 3.1 %."""
+    Koshizuka & Oka's, a few per cent above either form's error at this resolution (finer runs'
+    fronts: benchmarks/results/README.md, "Dam-break walls at impacts")."""
     scene = DB.make(nx=10)
     sim = edacsph.Simulation(
         scene, "edac", tf=0.4, form=form, **cases.scheme_options("dam_break", "edac")
@@ -60,10 +61,10 @@ def _sparse_fraction(scene, sim, full=None):
 @pytest.mark.parametrize("scheme", ["tvf", "edac-tv"])
 def test_confined_flow_schemes_refuse_free_surface_unless_asked(scheme):
     """By default TVF and EDAC-TV refuse the dam break. Forced onto it (allow_free_surface), their
-    failure is a measured result, not a crash. Measured at nx = 10: TVF blows up (particles leave
-    through the walls) at step 80, t = 0.038; EDAC-TV's background pressure tears the column apart:
-    44 % of particles have under half the lattice's neighbours at t = 0.1 (EDAC: 1.5 %) and the
-    front is at 2.36 W (EDAC: 1.08 W)."""
+    failure is a property of the method, not a crash. At nx = 10 TVF blows up within the first
+    0.1 s (particles leave through the walls); EDAC-TV's background pressure tears the column
+    apart: by t = 0.1 over 30 % of its particles have under half the lattice's neighbours (EDAC:
+    under 5 %) and its front has passed 2 W (EDAC's is short of 1.2 W)."""
     with pytest.raises(ValueError, match="has a free surface"):
         edacsph.Simulation(DB.make(nx=6), scheme, tf=0.01)
     scene = DB.make(nx=10)

@@ -2,18 +2,12 @@
 face written by a command-line run, continued by a restart, drawn against the experiment; the
 experiment's impact time and peak; a coarse run to the impact (slow).
 
-Measured at nx = 10 (dx = 0.055 m, 3960 fluid and 13707 wall particles, one thread), p* =
-p/(rho g H) against T = t sqrt(g/H), impact = first p* >= 0.5 at P1:
-
-    scheme   impact T   peak p* (T)    experiment: impact T 1.673, peak 2.02 (T 1.711)
-    edac     2.174      2.43 (2.227)
-    wcsph    2.136      4.25 (2.532)
-
-At nx = 20 (dx = 0.0275 m, 32400 fluid, 50382 wall particles) EDAC's impact comes at T = 2.00
-(peak p* 6.5 at T 2.03; P3 2.03, 7.9): the lag shrinks with the resolution.
-
-At nx = 10 the front runs late (T 2.17 instead of 1.67, 30 %): ten particles across the
-column, the artificial viscosity alpha h c0 / 10 = 0.023 m^2/s holds it back on the floor.
+p* = p/(rho g H) against T = t sqrt(g/H), impact = first p* >= 0.5 at P1; the experiment's
+impact is at T 1.673, its peak p* 2.02 at T 1.711 (Kleefsman et al. 2005). At nx = 10 (dx =
+0.055 m, ten particles across the column) the front runs late: the artificial viscosity
+alpha h c0 / 10 = 0.023 m^2/s holds it back on the floor; the lag shrinks with the resolution.
+The coarse runs' impact times and peaks beside PySPH's and the experiment's:
+benchmarks/results/README.md, "SPHERIC Test 2 probes against PySPH and the experiment".
 """
 
 from __future__ import annotations
@@ -126,8 +120,8 @@ def test_cli_probe_flags(tmp_path, capsys):
 @pytest.mark.slow
 @pytest.mark.parametrize("scheme", ["edac", "wcsph"])
 def test_slow_coarse_run_reaches_the_obstacle(scheme):
-    """nx = 10 to t = 0.6 s: P1 sees the impact within 0.6 of the experiment's T = 1.673 (late,
-    measured 0.50 EDAC, 0.46 WCSPH), with a peak above rho g H."""
+    """nx = 10 to t = 0.6 s: P1 sees the impact within 0.6 of the experiment's T = 1.673 (late
+    at this resolution, by most of that margin), with a peak above rho g H."""
     c = cases.get("dam_break_3d")
     scene = c.make(nx=10, scheme=scheme)
     probes = Probes(c.probes(scene.params), every=2)

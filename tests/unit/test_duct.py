@@ -1,19 +1,11 @@
 """Square-duct Poiseuille flow (the 3D channel): the start-up series solution itself, then EDAC
-against it at three resolutions with an error bound each and an observed order.
-
-Measured (journal form, eta = 0.01, quintic h = dx, 3 wall layers, one thread), max |u - u_e| /
-u_max:
-
-    t               nx=8      nx=12     nx=16     order 8->16
-    2 (transient)   2.28e-2   1.31e-2   8.26e-3   1.47
-
-    t               nx=10     nx=20     nx=40     order
-    2 (transient)   1.72e-2   5.62e-3   1.58e-3   1.72 (10->40)
-    51 (steady)     2.79e-2   1.07e-2             1.38 (10->20)
+against it at three resolutions with an error bound each and an observed order (journal form,
+eta = 0.01, quintic h = dx, 3 wall layers, one thread; max |u - u_e| / u_max). The bounds sit
+25 % above this code's errors and the minimum orders about a fifth below the observed ones.
 
 As in the plane channel, the steady error is held back by the regulariser eta h^2 of the viscous
-term (about 1 % at the nearest neighbours, whatever the resolution). The second table is
-tests/unit/test_duct.py::test_slow_* (pytest -m slow).
+term (about 1 % at the nearest neighbours, whatever the resolution). The finer transient runs
+and the steady state are tests/unit/test_duct.py::test_slow_* (pytest -m slow).
 """
 
 from __future__ import annotations
@@ -115,7 +107,7 @@ def check(errs, resolutions, bounds, min_order):
 
 
 def test_transient_error_bound_and_order():
-    """Bounds: the measured errors with a 25 % margin; the order likewise."""
+    """Bounds: this code's errors with a 25 % margin; the order about a fifth below."""
     res = (8, 12, 16)
     runs = [run_duct_errors(nx, (2.0,))[2.0] for nx in res]
     check([r["linf"] for r in runs], res, (0.0286, 0.0164, 0.0104), 1.2)

@@ -25,10 +25,11 @@ def tg_errors():
 
 
 def test_taylor_green_converges_at_second_order(tg_errors):
-    """Re = 100 to t = 0.5 on the lattice, default options. At these resolutions the spatial error
-    dominates (by t = 0.1 the weakly compressible start leaves an error of about 1e-3 at any nx,
-    which finer short runs would measure instead). Measured: l1_speed 0.0290, 0.0151, 0.00532 at
-    nx = 12, 16, 24 (order 2.4 over 12 -> 24); ke 0.057, 0.030, 0.010."""
+    """Re = 100 to t = 0.5 on the lattice, default options, nx = 12, 16, 24: the L1 speed error
+    under bounds about 20 % above this code's and falling at better than order 1.8 (the corrected
+    operators are second order), the kinetic-energy error too. At these resolutions the spatial
+    error dominates (the weakly compressible start leaves an error floor that does not fall with
+    nx, which finer short runs would measure instead)."""
     e = {nx: tg_errors[nx]["l1_speed"] for nx in tg_errors}
     assert e[12] < 0.035 and e[16] < 0.018 and e[24] < 0.0065, e
     order = np.log2(e[12] / e[24])
@@ -66,8 +67,8 @@ def test_allocates_its_columns_only():
 
 
 def test_poiseuille_with_walls_converges():
-    """The channel's start-up flow between Adami walls against the series solution at t = 10.
-    Measured: linf 0.0183, 0.0054 at nx = 10, 20 (order 1.75)."""
+    """The channel's start-up flow between Adami walls against the series solution at t = 10:
+    bounds about 20 % above this code's errors at nx = 10 and 20, order above 1.5."""
     C = cases.get("poiseuille")
     err = {}
     for nx in (10, 20):

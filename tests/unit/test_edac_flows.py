@@ -15,15 +15,14 @@ TG = cases.get("taylor_green")
 # edac-tv (quintic, h = dx, c0 = 10 U), Re = 100, errors averaged over t in [1.5, 2] (every 0.05)
 # on a lattice jiggled by 1e-9 dx. Both choices make the test measure the scheme, not round-off:
 # at nx = 50 the flow amplifies any round-off difference, and on the exact lattice the moment its
-# symmetric arrangement breaks up is decided by the last bits (measured at t = 2 on the exact
-# lattice, the carried rates' precision alone moved the decay error between 0.003 and 0.017 and
-# the L1 error between 0.013 and 0.021). A 1e-9 dx jiggle sets that moment instead: six runs
-# (three seeds, two rate precisions) gave time-mean L1 errors 0.0112-0.0120 at nx = 50. nx = 25
-# does not amplify round-off (every variant gave the same errors to four digits).
-# Measured (seed 1, default options): nx = 25: decay 0.0153, l1_speed 0.0221, p_l1 0.38;
-# nx = 50: decay 0.0147, l1_speed 0.0116, p_l1 0.40; L1 order 0.93. The max-based decay error
-# hardly falls over this range (0.0106-0.0154 over the six runs at nx = 50) and the pressure error
-# does not fall at this Mach number (c0 = 10 U is fixed): both are bounded, L1 must converge.
+# symmetric arrangement breaks up is decided by the last bits (the carried rates' precision alone
+# changes the errors at t = 2 several-fold). A 1e-9 dx jiggle sets that moment instead: jiggled
+# runs agree to a few per cent whatever the seed and rate precision (benchmarks/results/README.md,
+# "Carried-rate precision"). nx = 25 does not amplify round-off.
+# The bounds sit 20-30 % above this code's errors with seed 1 and default options, the minimum L1
+# order about a quarter below the observed one. The max-based decay error hardly falls over this
+# range and the pressure error does not fall at this Mach number (c0 = 10 U is fixed): both are
+# bounded, L1 must converge.
 TG_BOUNDS = {
     25: dict(decay=0.02, l1_speed=0.027, p_l1=0.5),
     50: dict(decay=0.02, l1_speed=0.015, p_l1=0.5),
@@ -52,13 +51,13 @@ def test_taylor_green_errors_bounded_and_converging(tg_errors):
         for key, bound in bounds.items():
             assert tg_errors[nx][key] < bound, (nx, key, tg_errors[nx][key])
     order = np.log2(tg_errors[25]["l1_speed"] / tg_errors[50]["l1_speed"])
-    assert order > 0.7, (order, tg_errors)  # measured 0.93
+    assert order > 0.7, (order, tg_errors)
 
 
 def test_plain_edac_on_taylor_green_breaks_down():
     """Plain EDAC (no transport velocity) on Taylor-Green loses the pressure field by t ~ 0.1: a
-    measured property of the method (the reference implementation does the same), the reason
-    edac-tv exists. At t = 0.05 it is still accurate."""
+    property of the method, not of this code (the reference implementation does the same), the
+    reason edac-tv exists. At t = 0.05 it is still accurate."""
     scene = TG.make(nx=25)
     sim = edacsph.Simulation(scene, "edac", tf=0.05)
     sim.run()
@@ -102,7 +101,7 @@ def hydrostatic_tank(**kw):
 def test_tank_at_rest_settles_to_hydrostatic_pressure(form):
     """Fluid starting at rest with p = 0 in an open tank under gravity: after t = 5 the pressure
     is rho g (H - y) within 1 % of rho g H below the surface layer, the fluid is at rest and no
-    particle has crossed a wall. Measured: max error 0.0024 (journal), 0.0045 (seed)."""
+    particle has crossed a wall. The bound is at least twice the error of either form."""
     scene = hydrostatic_tank()
     sim = edacsph.Simulation(scene, "edac", tf=5.0, form=form)
     sim.run()

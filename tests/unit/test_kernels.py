@@ -75,8 +75,9 @@ def test_zero_beyond_support(name, dim):
     assert np.all(k.value(inside, h) > 0.0)
 
 
-# Largest deviation from the continuum identities on a lattice at the usual h/dx, as measured
-# over 2D and 3D (a lattice is not an exact quadrature: Wendland C2 at h = 1.3 dx is the worst).
+# A lattice is not an exact quadrature: each kernel's tolerance sits above its largest deviation
+# from the continuum identities at its usual h/dx over 2D and 3D (Wendland C2 at h = 1.3 dx
+# deviates most).
 LATTICE_TOL = {"cubic": 1.2e-2, "quintic": 5e-3, "wendland2": 3e-2, "wendland4": 1.2e-2}
 
 

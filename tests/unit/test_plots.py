@@ -33,8 +33,8 @@ def test_plot_run_writes_fields_and_comparison(tmp_path, case, make, scheme, tf)
 
 def test_vorticity_of_taylor_green_matches_exact():
     """omega = 2 k U cos(kx) cos(ky) at t = 0, k = 2 pi: the SPH estimate on the lattice is within
-    3 % of the peak (periodic box: full support everywhere). Measured: 2.0 % at nx = 30, the
-    kernel's smoothing of a wave with k h = 0.21."""
+    3 % of the peak (periodic box: full support everywhere). The error is the kernel's smoothing
+    of a wave with k h = 0.21, about two thirds of the bound at nx = 30."""
     scene = cases.get("taylor_green").make(nx=30)
     sim = edacsph.Simulation(scene, "edac-tv", tf=0.0, output_dir=None)
     snap = dict(

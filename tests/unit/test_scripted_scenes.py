@@ -16,16 +16,17 @@ import sloshing_tank_3d  # noqa: E402
 
 
 def test_elliptical_drop_semi_axis_follows_the_ode():
-    """nx = 20 (about 310 particles), t = 0.0038: semi-major axis within 1 % of the ODE's 1.4392
-    (measured 0.12 %; 0.10 % at nx = 40, t = 0.0076)."""
+    """nx = 20 (about 310 particles), t = 0.0038: semi-major axis within 1 % of the ODE's 1.4392,
+    several times the error this resolution gives (which hardly changes at nx = 40)."""
     r = elliptical_drop.run(small=True)
     assert r["b_exact"] == pytest.approx(1.4392, abs=2e-4)  # the analytic.md table
     assert r["error"] < 0.01
 
 
 def test_gresho_chan_vortex_holds():
-    """nx = 32, t = 0.2: L1 error of v_phi under 4 % of its mean (measured 2.6 %; 5.4 % at
-    nx = 50, t = 1, the kinks at r = 0.2 and 0.4 being smoothed)."""
+    """nx = 32, t = 0.2: L1 error of v_phi under 4 % of its mean, about half as much again as
+    the error of this short run; the error grows with time as the kinks of the profile at r = 0.2
+    and 0.4 are smoothed, so the bound holds for this end time only."""
     r = gresho_chan.run(small=True)
     assert r["l1"] < 0.04
     assert 0.8 < r["peak"] < 1.0
@@ -51,8 +52,8 @@ def test_examples_are_short():
 @pytest.mark.slow
 def test_sloshing_tank_3d_period_follows_linear_theory():
     """nx = 20 (dx = 0.05, about 2100 fluid particles), A/d = 0.1, to 1.2 periods: the first
-    mode's period from the probes within 5 % of linear theory's 1.182 s (measured 1.156 s,
-    2.2 % short)."""
+    mode's period from the probes within 5 % of linear theory's 1.182 s, about twice the
+    shortfall of this coarse run's period."""
     r = sloshing_tank_3d.run()
     assert r["period"] == pytest.approx(1.182, abs=1e-3)
     assert abs(r["measured"] - r["period"]) < 0.05 * r["period"]

@@ -1,23 +1,16 @@
 """The Transport Velocity Formulation (scheme ``tvf``): stages, conservation, short validation runs.
 
-Bounds were measured on this build (quintic kernel, h = dx, c0 = 10 U, p_b = p0, the scheme's stable
-dt, results identical for any thread count) and are set with a margin of about 25 % above the
-measured value, so they catch a regression without being fragile:
-
-======================================  ==========================  =====================
-run                                     measured                    asserted
-======================================  ==========================  =====================
-Taylor-Green nx=25, Re=100, t=0.5       decay 0.236, L1 0.323       decay < 0.30, L1 < 0.40
-Poiseuille make(nx=10, layers=3), t=100 L_inf 0.0202, RMS 0.0185    L_inf < 0.025, RMS < 0.023
-Couette make(nx=10, layers=3), t=100    L_inf 4.7e-4, RMS 2.5e-4    L_inf < 6e-4, RMS < 3.2e-4
-======================================  ==========================  =====================
+The validation runs (quintic kernel, h = dx, c0 = 10 U, p_b = p0, the scheme's stable dt, results
+identical for any thread count) are Taylor-Green nx = 25, Re = 100 to t = 0.5 and Poiseuille and
+Couette make(nx=10, layers=3) to t = 100. Their bounds sit about 25 % above the errors this code
+gives on those runs, so they catch a regression without being fragile.
 
 The Taylor-Green error is large at this resolution: TVF starts from the EOS pressure (not the exact
 one), and at the stagnation points the lattice is stretched faster than the background pressure
 (a shift of only dt^2/2 a^ per step) regularises it, so the summation density and with it the
-pressure become noisy. The error grows as dt shrinks (dt/4: decay 0.45) and falls with a stronger
-shift (pb_factor = 2: 0.07); edac-tv on the same run has a decay error of 0.003, and at nx = 50,
-t = 2 TVF has decay 0.36 against edac-tv's 0.013. The test guards the implementation as it is.
+pressure become noisy. The error grows as dt shrinks and falls with a stronger shift
+(pb_factor = 2); edac-tv on the same run is far more accurate, at this and at finer resolutions.
+The test guards the implementation as it is.
 """
 
 from __future__ import annotations
@@ -116,7 +109,7 @@ def test_channel_flows(case, linf, l2):
     e = mod.errors(scene, sim.t)
     assert e["linf"] < linf
     assert e["l2"] < l2
-    assert e["vmax"] < 1e-5  # measured 1.2e-6 (Poiseuille), 0 (Couette)
+    assert e["vmax"] < 1e-5  # the exact v is 0: round-off and wall noise only
 
 
 def test_thread_count_does_not_change_results():

@@ -20,8 +20,9 @@ def test_dam_break_to_t_2_5_walls_hold_and_front_follows(scheme):
     """nx = 10 (200 fluid particles) to t = 2.5: the surge hits the far wall and runs back.
     No fluid particle ever gets through the four wall layers (EDAC: no particle centre half a
     spacing past the wall surface), and while the front is inside the experiment's range
-    (T <= 3.1) it is within 10 % of Koshizuka & Oka's at every 0.1 s. Measured at nx = 10:
-    front errors at most 5.5 % (both schemes); deepest centre -0.02 dx (EDAC), 0.68 dx (WCSPH)."""
+    (T <= 3.1) it is within 10 % of Koshizuka & Oka's at every 0.1 s, nearly twice either
+    scheme's largest front error at this resolution. Only EDAC is held to half a spacing: WCSPH's
+    deepest centre gets further past the surface, though not through the layers."""
     scene = DB.make(nx=10)
     sim = edacsph.Simulation(scene, scheme, tf=0.0, **cases.scheme_options("dam_break", scheme))
     t4 = 4 * scene.dx
@@ -48,9 +49,9 @@ def test_dam_break_to_t_2_5_walls_hold_and_front_follows(scheme):
 def test_hydrostatic_tank_2e4_steps(scheme):
     """The closed tank of the 1e5-step run (nx = 20), 2e4 steps, checked every 5,000: no
     particle crosses a wall, p within 4 % of rho g (H - y) below the surface layer, speeds
-    under 0.01, and no drift: the fluid's mean height stays within 0.1 dx of its start.
-    Measured: p error at most 2.2 % (EDAC, growing slowly) and 0.5 % (WCSPH); drift at most
-    0.021 dx."""
+    under 0.01, and no drift: the fluid's mean height stays within 0.1 dx of its start. The
+    pressure bound is the 1e5-step run's (EDAC's error grows slowly with the step count), nearly
+    twice EDAC's error at 2e4 steps; the drift bound is several times either scheme's drift."""
     scene = open_tank(top=2.0)
     sim = edacsph.Simulation(scene, scheme, tf=1e9, max_steps=0)
     y0 = float(scene.fluid.y.mean())

@@ -1,8 +1,8 @@
 """WCSPH: Tait EOS, rates against a NumPy evaluation of the formulas, conservation, and small runs
-of Taylor-Green, Poiseuille and a hydrostatic box with measured error bounds.
+of Taylor-Green, Poiseuille and a hydrostatic box with error bounds.
 
-The bounds were measured on this code (quintic kernel, h = dx, one thread; results do not depend on
-the thread count) and are stated next to each test with the measured value.
+The runs use the quintic kernel, h = dx (results do not depend on the thread count); their bounds
+sit a stated margin above the errors this code gives, so a regression trips them.
 """
 
 from __future__ import annotations
@@ -204,8 +204,8 @@ def periodic_random_box(seed=7, nx=16):
 
 
 def test_linear_momentum_conserved_in_periodic_box():
-    """Every pair term is antisymmetric: sum m u stays put to round-off (measured 8.9e-17 of
-    sum m |u| after 50 steps with every option on)."""
+    """Every pair term is antisymmetric: sum m u stays put to round-off after 50 steps with every
+    option on (1e-13 of sum m |u| leaves room for round-off summed over particles and steps)."""
     sc = periodic_random_box()
     f = sc.fluid
     p0 = np.array([(f.m * f.u).sum(), (f.m * f.v).sum()])
@@ -277,9 +277,9 @@ def tait_energy(f, P):
 
 def test_energy_conserved_without_dissipation():
     """alpha = 0, no viscosity: continuity and Monaghan's momentum form are a consistent pair, so
-    kinetic + Tait internal energy is conserved up to the time-step error: measured 5.6e-5 of the
-    energy over 100 steps of Taylor-Green nx = 25, 1.3e-5 with dt/2 and 3.1e-6 with dt/4 (second
-    order)."""
+    kinetic + Tait internal energy is conserved up to the time-step error, which is second order
+    in dt; the bound on 100 steps of Taylor-Green nx = 25 is about twice the drift at the stable
+    dt."""
     sc = cases.get("taylor_green").make(nx=25)
     sim = Simulation(sc, "wcsph", tf=1.0, max_steps=100, alpha=0.0, viscosity=False)
     e0 = tait_energy(sc.fluid, sim.params)
@@ -290,13 +290,14 @@ def test_energy_conserved_without_dissipation():
 
 # -- small runs against exact solutions --------------------------------------------------------
 def test_taylor_green_decay():
-    """nx = 25 to t = 0.5: decay error measured 0.599 (umax 0.270 against 0.674).
+    """nx = 25: the decay error is still small at t = 0.1; by t = 0.5 most of the peak speed is
+    lost, and the vortex decays too fast rather than blowing up.
 
     WCSPH starts from p = Tait(rho0) = 0, not the exact pressure (pitfall 5), and the particles
     leave the lattice under the vortex strain; by t ~ 0.15 the disorder raises the density (and p)
     everywhere and turns kinetic energy into compression. EDAC without transport velocity does about
-    as badly here (0.52); the bound documents the method, not a target. At t = 0.1 the error is
-    still 0.037."""
+    as badly here; the bounds, a margin above this code's errors, document the method, not a
+    target."""
     tg = cases.get("taylor_green")
     sc = tg.make(nx=25)
     sim = Simulation(sc, "wcsph", tf=0.1)
@@ -310,8 +311,10 @@ def test_taylor_green_decay():
 
 
 def test_poiseuille_steady_state():
-    """nx = 10, 3 wall layers, t = 100: error measured 0.0201 (max) and 0.0184 (RMS) of u_max, |v|
-    1.6e-5. EDAC gets the same, 0.0202: it is the resolution of the viscous term and the walls."""
+    """nx = 10, 3 wall layers, t = 100: the max and RMS errors of u over u_max under bounds
+    about 20 % above this code's, |v| at wall noise. EDAC gets the same error: it is the resolution of the
+    viscous term and the walls (benchmarks/results/README.md, "Speed and accuracy against
+    PySPH")."""
     c = cases.get("poiseuille")
     sc = c.make(nx=10, layers=3)
     sim = Simulation(sc, "wcsph", tf=100.0)
@@ -348,9 +351,10 @@ def hydrostatic_box(nx=16, layers=3, H=1.0, g=1.0, rho0=1.0, c0=10.0, gamma=7.0,
 
 
 def test_hydrostatic_box_stays_at_rest():
-    """nx = 16, t = 2 (20 acoustic crossings H/c0): max |p - rho0 g (H - y)| measured
-    0.0127 rho0 g H and RMS 0.0052 (0.0046 at t = 0 is the compressible profile itself), max
-    speed 3.4e-5 sqrt(g H); the bottom wall's Adami pressure is within 1.3 % of rho0 g (H - y)."""
+    """nx = 16, t = 2 (20 acoustic crossings H/c0): max |p - rho0 g (H - y)| under 0.02 rho0 g H
+    and its RMS under 0.01 (the compressible starting profile alone is nearly half that from the
+    linear one), the fluid at rest and the bottom wall's Adami pressure within 2 % of rho0 g (H - y).
+    The pressure bounds are 1.5 to 2 times this run's deviations."""
     sc = hydrostatic_box()
     H, g = sc.params["H"], 1.0
     sim = Simulation(sc, "wcsph", tf=2.0)
@@ -380,11 +384,12 @@ def clumping(sc):
 
 
 def test_taylor_green_clumps_without_artificial_viscosity():
-    """Taylor-Green nx = 25 at t = 0.3. Measured (min distance/dx, pairs < dx/2):
-    alpha = 0: (0.240, 44); alpha = 0.1: (0.486, 8); alpha = 0 with the tensile correction:
-    (0.484, 4); EDAC (no TV) for comparison: (0.386, 12). Initially every pair is dx apart.
+    """Taylor-Green nx = 25 at t = 0.3, every pair dx apart at the start: with alpha = 0 the
+    particles clump (a pair closer than 0.3 dx, 30 or more pairs closer than dx/2), with the
+    tensile correction they do not (no pair closer than 0.4 dx, at most 10 closer than dx/2). The
+    bounds lie between the two runs' values with room on either side.
 
-    The clumps form mostly where p > 0 (only ~10 % of the close pairs sit at p < 0): the lattice is
+    The clumps form mostly where p > 0 (few of the close pairs sit at p < 0): the lattice is
     squeezed by the vortex strain and, undamped, particles pair up; the negative pressures of the
     vortex cores add to it. Artificial viscosity or Monaghan's artificial pressure prevents it."""
     tg = cases.get("taylor_green")

@@ -1,9 +1,8 @@
 """Slow checks (pytest -m slow): without the eta floor EDAC converges at about second order on
 the channel flows, and the seed form matches the journal form.
 
-Measured with eta = 1e-4 (max |u - u_exact| / U at nx = 10, 20, 40):
-poiseuille t=100: 1.46e-2, 4.10e-3, 1.25e-3 (order 1.77); couette t=2: 2.47e-2, 5.63e-3, 1.41e-3
-(order 2.06); couette t=10: 4.67e-3, 1.14e-3, 2.37e-4 (order 2.15).
+With eta = 1e-4, max |u - u_exact| / U at nx = 10, 20, 40: the bounds sit about 25 % above this
+code's errors and the minimum orders about a tenth below the observed ones.
 """
 
 from __future__ import annotations

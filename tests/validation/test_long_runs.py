@@ -27,8 +27,8 @@ def outside(scene, x0=0.0, x1=None, y0=0.0):
 @pytest.mark.parametrize("scheme,p_tol", [("edac", 0.04), ("wcsph", 0.04)])
 def test_hydrostatic_tank_1e5_steps(scheme, p_tol):
     """1e5 steps of water at rest: no particle crosses a wall, p stays bounded: within p_tol
-    rho g H of hydrostatic below the surface layer (measured: EDAC 2.8 % after 1e5 steps, up from
-    0.5 % at 4,400 steps; WCSPH under 4 %), velocities stay small."""
+    rho g H of hydrostatic below the surface layer, velocities stay small. EDAC's pressure error
+    grows slowly with the step count, so the bound is set by the end of the run."""
     scene = closed_tank()
     sim = edacsph.Simulation(scene, scheme, tf=1e9, max_steps=100_000)
     worst = 0.0
@@ -50,8 +50,9 @@ def test_dam_break_never_leaks(scheme):
     dx/2).
 
     Without the case's EDAC defaults, artificial viscosity (alpha = 0.1) and walls that only
-    push, a particle goes through all four layers of the right wall at t = 1.45 (nx = 20; at most
-    0.6 dx past the surface with walls that only push, none with both; docs/schemes.md)."""
+    push, a particle goes through all four layers of the right wall (nx = 20); with walls that only
+    push it gets a fraction of a spacing past the surface, with both hardly any
+    (benchmarks/results/README.md, "Dam-break walls at impacts"; docs/schemes.md)."""
     db = cases.get("dam_break")
     scene = db.make(nx=20)
     sim = edacsph.Simulation(scene, scheme, tf=0.0, **cases.scheme_options("dam_break", scheme))
