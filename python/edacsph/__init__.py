@@ -16,7 +16,7 @@ import os as _os
 # OpenMP threads that wait at a barrier spin by default (libgomp: ACTIVE for a while). On a machine
 # whose cores are busy with other work, a spinning waiter takes the core from the thread it waits
 # for, and 2 threads run many times slower than 1. Sleeping waiters cost little on a quiet machine
-# (benchmarks/wait_policy.py). The runtime reads this once, when the core loads it below; a user's
+# (benchmarks/results/README.md, "Waiting threads"). The runtime reads this once, when the core loads it below; a user's
 # own setting is kept.
 if "OMP_WAIT_POLICY" not in _os.environ and "GOMP_SPINCOUNT" not in _os.environ:
     _os.environ["OMP_WAIT_POLICY"] = "PASSIVE"

@@ -205,8 +205,8 @@ class Simulation:
         self.numerics["dt"] = self.dt
         _guard.check_mach(scene, float(self.numerics["c0"]), bool(allow_high_mach))
         # Carried rates optionally rounded to rate_bits significant bits of a float32 (see
-        # _round_rates): checkpoints of up to 22 bytes a particle less, at the price of another
-        # trajectory; the default keeps them in float64.
+        # _round_rates): smaller checkpoints, at the price of another trajectory; the default
+        # keeps them in float64.
         self.single_precision_rates = bool(single_precision_rates)
         try:
             bits = None if isinstance(rate_bits, bool) else operator.index(rate_bits)
@@ -403,9 +403,10 @@ class Simulation:
         significant bits (default 16). Each step uses its own fresh rates at full precision; only
         the next predictor sees the rounded ones, in an O(dt) term that is itself half a step old:
         a change of 2^-16 relative sits far below that lag, and below the spread of the flow's own
-        sensitivity to round-off (measured on Taylor-Green: ``docs/output.md``). A snapshot then
-        holds them exactly in float32, with a zero low byte that compresses away: an exact restart
-        costs about 2.3 bytes per rate instead of 7. Only rates that never update momentum
+        sensitivity to round-off (Taylor-Green: benchmarks/results/README.md, "Carried-rate
+        precision"). A snapshot then holds them exactly in float32, with a zero low byte that
+        compresses away: an exact restart costs a fraction of the bytes a float64 rate takes. Only
+        rates that never update momentum
         directly are rounded (``Scheme.rounded_rates``), so momentum stays conserved to
         round-off."""
         if self.single_precision_rates:

@@ -98,7 +98,7 @@ class DamBreak3D(Case):
     walls = True
     default_scheme = "edac"
     scheme_defaults = {
-        # clipping (wall_pushes_only) kept: the impact wall terms are measured in 2D only
+        # clipping (wall_pushes_only) kept: the impact wall terms are validated in 2D only
         "edac": dict(
             kernel="wendland2",
             hdx=1.3,

@@ -86,8 +86,8 @@ def write_snapshot(
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
-        # the HDF5 1.10 file format: smaller object headers and chunk indexes (about 2 bytes a
-        # particle at 10^4 particles); ParaView 5.6 and later read it
+        # the HDF5 1.10 file format: smaller object headers and chunk indexes (which count in the
+        # bytes per particle of small snapshots); ParaView 5.6 and later read it
         with h5py.File(tmp, "w", libver=("v110", "latest")) as f:
             f.attrs["t"] = float(t)
             f.attrs["step"] = int(step)
