@@ -156,9 +156,22 @@ def write(record: dict[str, Any], path: str | Path | None = None) -> Path:
     ordered.update((k, v) for k, v in record.items() if k not in ordered)
     dest = Path(path) if path is not None else default_path(record)
     dest.parent.mkdir(parents=True, exist_ok=True)
-    tmp = dest.with_name(dest.name + ".tmp")
+    tmp = dest.with_name(f"{dest.name}.{os.getpid()}.tmp")
     tmp.write_text(json.dumps(strict(ordered), indent=1, allow_nan=False) + "\n")
-    os.replace(tmp, dest)
+    if path is not None:
+        os.replace(tmp, dest)
+        return dest
+    # two runs started in the same second share a default name: the later one gets a suffix
+    # (a hard link fails where the name exists, so neither overwrites the other)
+    base, k = dest, 1
+    while True:
+        try:
+            os.link(tmp, dest)
+            break
+        except FileExistsError:
+            k += 1
+            dest = base.with_name(f"{base.stem}-{k}{base.suffix}")
+    tmp.unlink()
     return dest
 
 

@@ -83,3 +83,16 @@ def test_render_refuses_an_unknown_benchmark(tmp_path: Path) -> None:
     record.write(dict(rec, table=[{"a": 1}]), tmp_path / "no_such_benchmark-1.json")
     with pytest.raises(ValueError, match="no_such_benchmark"):
         render.render(record.load_all(tmp_path))
+
+
+def test_records_started_in_the_same_second_keep_both(tmp_path: Path, monkeypatch) -> None:
+    record = bench_module("record")
+    monkeypatch.setattr(record, "RESULTS", tmp_path)
+    rec = {k: "x" for k in record.HEADER_KEYS}
+    rec.update(benchmark="demo", date="2026-01-01T00:00:00Z")
+    first = record.write(dict(rec, table=[{"a": 1}]))
+    second = record.write(dict(rec, table=[{"a": 2}]))
+    assert first != second and first.name == "demo-20260101T000000.json"
+    assert json.loads(first.read_text())["table"] == [{"a": 1}]
+    assert json.loads(second.read_text())["table"] == [{"a": 2}]
+    assert {p.name for p in tmp_path.iterdir()} == {first.name, second.name}
