@@ -143,6 +143,33 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("edac_c_cheaper", "edac-c cheaper"),
         ],
     ),
+    "edac_c_convergence": (
+        "Where edac-c's Taylor-Green error comes from (`edac_c_convergence.py`)",
+        "Taylor-Green Re = 100 from the lattice, one start per row (runs differ by about 0.1-0.2 % "
+        "in L1 at nx = 50 with the output times alone). run rows: L1 of |u|, decay of max |u|, "
+        "kinetic-energy error (and signed), amplitude along the exact mode less 1 (+ : too little "
+        "decay), particle migration along the pressure-mode shape. budget rows: rate of the "
+        "amplitude over the steps after t, by source, in % of the exact decay rate (exact: -100).",
+        [
+            ("kind", "kind"),
+            ("variant", "variant"),
+            ("nx", "nx"),
+            ("t", "t"),
+            ("l1", "L1 |u|"),
+            ("decay", "decay"),
+            ("ke_signed", "KE err (signed)"),
+            ("amp", "amplitude - 1"),
+            ("migration", "migration"),
+            ("p_l1", "p L1"),
+            ("viscous", "viscous %|b|"),
+            ("pressure", "pressure %|b|"),
+            ("kinematic", "kinematic %|b|"),
+            ("shift", "shift %|b|"),
+            ("total_less_exact", "total - exact %|b|"),
+            ("status", "status"),
+            ("cpu_s", "CPU s"),
+        ],
+    ),
     "preprint_nu": (
         "EDAC's pressure diffusivity: alpha h c0/8 or the preprint's nu (`preprint_nu.py`)",
         "Taylor-Green Re = 100 to a short time (plain EDAC breaks down later): mean over starts "
