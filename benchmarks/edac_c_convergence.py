@@ -176,6 +176,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--budget-t0", type=float, default=0.5)
     ap.add_argument("--budget-steps", type=int, default=300)
     ap.add_argument("--record", action="store_true", help="file the record in results/")
+    ap.add_argument("--json", help="write the record to this file")
     args = ap.parse_args(argv)
     rec = record.header("edac_c_convergence", __file__, argv)
     rows: list[dict[str, Any]] = []
@@ -185,8 +186,8 @@ def main(argv: list[str] | None = None) -> None:
         if args.budget:
             rows.append(budget_row(nx, args.budget_t0, args.budget_steps))
     rec.update(conditions="1 thread (OMP_NUM_THREADS), shared machine", table=rows)
-    if args.record:
-        print(f"wrote {record.write(rec)}")
+    if args.record or args.json:
+        print(f"wrote {record.write(rec, args.json)}")
     else:
         print(json.dumps(record.strict(rec), indent=1))
 

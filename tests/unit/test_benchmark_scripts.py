@@ -216,3 +216,29 @@ def test_dam_break_walls_writes_its_record(tmp_path: Path) -> None:
         assert r["status"] == "ok" and r["t"] == pytest.approx(0.05)
         assert r["penetration_dx"] < 0.5 and r["through"] == 0
     assert {r["code"] for r in rec["table"]} >= {"koshizuka_oka", "martin_moyce"}
+
+
+def test_edac_c_convergence_writes_its_record(tmp_path: Path) -> None:
+    """Two short coarse runs and a budget: a row per variant and output time, and the budget's
+    parts add up to its total (the split is exact: the PEC step's velocity change is dt a)."""
+    out = tmp_path / "conv.json"
+    res = run(
+        "edac_c_convergence.py",
+        "--nx", "8", "--times", "0.02", "0.04", "--variants", "default", "dt/2",
+        "--budget", "--budget-t0", "0.01", "--budget-steps", "3", "--json", str(out),
+        cwd=tmp_path,
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    rec = json.loads(out.read_text())
+    assert rec["benchmark"] == "edac_c_convergence"
+    runs = [r for r in rec["table"] if r["kind"] == "run"]
+    assert [(r["variant"], r["t"]) for r in runs] == [
+        ("default", 0.02), ("default", 0.04), ("dt/2", 0.02), ("dt/2", 0.04)
+    ]  # fmt: skip
+    assert runs[2]["dt"] == pytest.approx(0.5 * runs[0]["dt"])
+    for r in runs:
+        assert r["status"] == "ok" and 0.0 < r["l1"] < 0.1 and abs(r["amp"]) < 0.1
+    (b,) = [r for r in rec["table"] if r["kind"] == "budget"]
+    parts = b["viscous"] + b["pressure"] + b["kinematic"] + b["shift"]
+    assert parts == pytest.approx(b["total"], rel=1e-6, abs=1e-6)
+    assert -150.0 < b["viscous"] < -50.0  # the exact mode decays at -100 % of |b|
