@@ -35,6 +35,13 @@ SHIFT = Option(
     "shifting coefficient C: dr = -C h^2 sum_j V_j (1 + 0.2 (W/W(dx))^4) grad W (0 = off)",
     lo=0.0,
 )
+SHIFT_VOLUME = Option(
+    "shift_volume",
+    str,
+    "neighbour volume in the shift sum: reference (m/rho0: the sum senses the number density) "
+    "or number_density (m/rho with rho = m sigma)",
+    choices=("reference", "number_density"),
+)
 SHIFT_LIMIT = Option(
     "shift_limit", float, "largest shift of a particle per step over dx", lo=0.0, strict=True
 )
@@ -58,6 +65,8 @@ class EDACC(Scheme):
     c0, c0_factor : artificial sound speed (default 10 U)
     eta : regulariser of the 1/r^2 terms over h^2
     shift, shift_limit : the shifting coefficient C and the largest shift per step over dx
+    shift_volume : the neighbour volume of the shift sum, ``reference`` (m/rho0) or
+        ``number_density`` (m/rho)
     allow_free_surface : run a free-surface scene anyway (to study the failure)
     """
 
@@ -75,6 +84,7 @@ class EDACC(Scheme):
         ETA,
         SHIFT,
         SHIFT_LIMIT,
+        SHIFT_VOLUME,
         ALLOW_FREE_SURFACE,
     )
 
@@ -86,14 +96,17 @@ class EDACC(Scheme):
         c0: float | None = None,
         c0_factor: float = 10.0,
         eta: float = 1e-4,
-        shift: float = 1.0,
+        shift: float = 0.6,
         shift_limit: float = 0.2,
+        shift_volume: str = "reference",
         allow_free_surface: bool = False,
     ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
         self.alpha = float(edac_alpha)
         self.shift = float(shift)
         self.shift_limit = float(shift_limit)
+        self.shift_volume = str(shift_volume)
+        self._fluid: Any = None
         self.allow_free_surface = bool(allow_free_surface)
 
     @classmethod
@@ -125,6 +138,7 @@ class EDACC(Scheme):
 
     def configure(self, scene: Any) -> dict[str, Any]:
         p = super().configure(scene)
+        self._fluid = scene.fluid  # the shift with reference volumes sets its rho for the pass
         p.update(
             alpha=self.alpha,
             nu_edac=self.alpha * p["h"] * p["c0"] / 8.0,
@@ -167,4 +181,23 @@ class EDACC(Scheme):
         self.evaluate(system, t + 0.5 * dt)
         system.pec_correct(dt, self._SCALARS)
         if self.shift > 0.0:
+            self.shift_particles(system)
+
+    def shift_particles(self, system: Any) -> None:
+        """The shift with its Taylor correction (``edac_c_shift``). With ``shift_volume`` reference
+        the pass weighs the fluid neighbours by m/rho0 (rho set to rho0 for the pass, then
+        restored): sum_j V0 grad W_ij is then the gradient of the number density, which the shift
+        evens out; with V = 1/sigma the sum is that of a partition of unity, blind to a smooth
+        variation of the number density (the particles drift from vortex centres towards saddle
+        points unchecked). The corrected gradients of the Taylor correction stay first-order
+        consistent with either volume."""
+        if self.shift_volume != "reference":
             system.edac_c_shift(self.rate_params())
+            return
+        rho = self._fluid["rho"]
+        kept = rho.copy()
+        rho[:] = self.p["rho0"]
+        try:
+            system.edac_c_shift(self.rate_params())
+        finally:
+            rho[:] = kept
