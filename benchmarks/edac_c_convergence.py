@@ -39,6 +39,7 @@ from edacsph.simulation import BlowUpError
 #: variant name -> (scheme options, time step over the stable one)
 VARIANTS: dict[str, tuple[dict[str, Any], float]] = {
     "default": ({}, 1.0),
+    "shift 1, V = 1/sigma": (dict(shift=1.0, shift_volume="number_density"), 1.0),
     "c0x2": (dict(c0_factor=20.0), 1.0),
     "c0x4": (dict(c0_factor=40.0), 1.0),
     "dt/2": ({}, 0.5),
