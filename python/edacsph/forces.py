@@ -13,8 +13,9 @@ artificial viscosity where on), ``F_v`` the rest (the viscous terms). Where a sc
 term is no pair force (edac-tv's pressure shifted by each particle's neighbour average, edac-c's
 difference form p_j - p_i: both leave a uniform pressure unfelt, so their fluid-wall pairs do
 not carry the pressure a wall holds), ``F_p`` comes from the symmetric form of the same pressures
-instead (edac-tv: the unshifted inter-particle averaged form; edac-c: Monaghan's), and the total
-is ``F_p + F_v``; the fluid's own equation is unchanged. The moment is
+instead (edac-tv: the unshifted inter-particle averaged form; edac-c: Monaghan's); edac-c's
+viscous operator less the linear part of the velocity (which is the wall's shear) likewise gives
+``F_v`` from Morris's form. The total is ``F_p + F_v``; the fluid's own equations are unchanged. The moment is
 about the body's reference point (which moves with a moving body): M = sum_k (x_k - x_ref) x F_k.
 The sample at a step holds the forces of that step's rate evaluation (the midpoint state of the
 PEC schemes, the end of the step for TVF's kick-drift-kick); the sample at t = 0 those of the

@@ -281,7 +281,7 @@ def test_free_body_turns_on_its_own_path():
     assert np.abs(scene.body("box").v - (-t + 2.0 * r[:, 0])).max() < 1e-12
 
 
-@pytest.mark.parametrize("scheme", ["edac-tv", "wcsph"])
+@pytest.mark.parametrize("scheme", ["edac-tv", "wcsph", "edac-c"])
 def test_channel_walls_carry_the_body_force(scheme):
     """Poiseuille flow at nx = 10, steady at t = 100: the walls' shear force (viscous part)
     balances the body force on the fluid, M f, within 0.1 %: at steady state the two balance

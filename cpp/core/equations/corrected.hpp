@@ -16,6 +16,7 @@
 
 #include "../sph/pair_term.hpp"
 #include "momentum.hpp"
+#include "viscosity.hpp"
 
 namespace edacsph::eq {
 
@@ -183,6 +184,10 @@ struct ConsistentViscosity {
   static constexpr bool kWallSources = true;
   double nu = 0.0;
   std::array<const double*, D * D> G{};
+
+  // Less G_i x_ij, a wall pair carries only the curvature of the velocity, not the wall's shear:
+  // the force on the wall comes from Morris's form of the same viscosity (pair_term.hpp).
+  MorrisViscosity force_form() const { return {nu}; }
 
   struct State {
     std::array<double, 9> G;

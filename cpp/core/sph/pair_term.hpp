@@ -12,9 +12,10 @@
 //
 // Forces on walls (System::capture_wall_forces) split the momentum a wall gives the fluid into its
 // pressure part and the rest. The pressure part is that of the pressure terms: those adding to
-// grad W, or declaring kPressureTerm = true. A pressure term whose wall pairs are not the physical
-// pressure force (a shifted or difference-form gradient, which a uniform pressure leaves at zero)
-// names the term that is, `force_form()`, and the wall forces take their pressure part from it.
+// grad W, or declaring kPressureTerm = true. A term whose wall pairs are not the physical force
+// (a shifted or difference-form pressure gradient, which a uniform pressure leaves at zero; a
+// viscous operator less the linear part of the velocity, which a wall's shear leaves at zero)
+// names the term that is, `force_form()`, and the wall forces take that term's share from it.
 //
 // The driver assembles an entry's contributions per output as a fixed expression,
 //   momentum   s grad_i W_ij + v (u_i - uv_j) [+ raw]      (uv: the ghost velocity of a wall)
@@ -134,7 +135,7 @@ struct TwoKRho {
   double v;
 };
 template <int D>
-EDACSPH_INLINE TwoKRho two_k_rho(double k, const Dest<D>& d) {
+EDACSPH_INLINE inline TwoKRho two_k_rho(double k, const Dest<D>& d) {
   return {2.0 * k * d.rho};
 }
 
@@ -164,13 +165,21 @@ struct HasOwnForceForm<T, true>
     : std::bool_constant<!std::is_same_v<std::decay_t<decltype(std::declval<const T&>().force_form())>, T>> {};
 }  // namespace detail
 
-// The terms that give a term's share of the pressure force on walls: its force_form(), itself for
-// another pressure term, none for the rest.
+namespace detail {
+// the terms a force form replaces in the wall forces: the pressure terms, and those with a force form
 template <class T>
+struct ReplacedInForces : std::bool_constant<IsPressureTerm<T>::value || HasOwnForceForm<T>::value> {};
+}  // namespace detail
+
+// The terms that give a term's share of the force on walls, for the pressure part (PRESSURE) or
+// the rest: its force_form(), itself for another pressure term, none for the rest.
+template <bool PRESSURE, class T>
 auto force_terms_of(const T& t) {
-  if constexpr (detail::HasForceForm<T>::value)
+  if constexpr (detail::IsPressureTerm<T>::value != PRESSURE)
+    return std::tuple<>();
+  else if constexpr (detail::HasForceForm<T>::value)
     return std::make_tuple(t.force_form());
-  else if constexpr (detail::IsPressureTerm<T>::value)
+  else if constexpr (PRESSURE)
     return std::make_tuple(t);
   else
     return std::tuple<>();

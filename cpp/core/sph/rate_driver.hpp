@@ -108,21 +108,22 @@ Source<D> source_of(const ParticleArray<D>& a, bool fluid, const FactorColumns<D
   return s;
 }
 
-// One term's pair function, for the sources it acts on; PRESSURE: pressure terms only.
+// One term's pair function, for the sources it acts on; PRESSURE: only the terms force forms
+// replace (ReplacedInForces: the pressure terms, and any other term with a force form).
 template <bool PRESSURE, class T, class Q, class S>
 EDACSPH_INLINE inline void apply_term(const T& term, const Q& q, const S& st, Entry& e) {
-  if constexpr ((Q::fluid || T::kWallSources) && (!PRESSURE || IsPressureTerm<T>::value)) pair_term(term, q, st, e);
+  if constexpr ((Q::fluid || T::kWallSources) && (!PRESSURE || ReplacedInForces<T>::value)) pair_term(term, q, st, e);
 }
 
 // Evaluate every term for one entry and write the entry's assembled contributions at t.
-// PRESSURE: the momentum of the pressure terms alone (wall forces, System::capture_wall_forces).
+// PRESSURE: the momentum of the replaced terms alone (wall forces, System::capture_wall_forces).
 template <int D, unsigned O, class L, bool PRESSURE = false, class Q, class Terms, class States, std::size_t... I>
 EDACSPH_INLINE inline void entry_terms(const Q& q, const Terms& terms, const States& st, double* const* F,
                                        std::size_t t, std::index_sequence<I...>) {
   Entry e;
   (apply_term<PRESSURE>(std::get<I>(terms), q, std::get<I>(st), e), ...);
   if constexpr (L::mom) {
-    constexpr bool S = (O & out::kGradW) != 0, V = !PRESSURE && (O & out::kVelocity) != 0, R = (O & out::kRaw) != 0;
+    constexpr bool S = (O & out::kGradW) != 0, V = (O & out::kVelocity) != 0, R = (O & out::kRaw) != 0;
     // one component: s g + v dv [+ raw] (scalars, not arrays: GCC vectorises no loop with an aggregate in it)
     auto mom = [&](double g, double dv, double raw) EDACSPH_INLINE {
       double m = 0.0;
@@ -161,14 +162,17 @@ EDACSPH_INLINE inline void entry_terms(const Q& q, const Terms& terms, const Sta
 template <int D, class K, class... T>
 void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const std::tuple<T...>& terms) {
   constexpr unsigned OF = detail::outputs_of<T...>(false), OW = detail::outputs_of<T...>(true);
-  // the terms of the pressure force on walls, when some pressure term's own pairs are not it
-  const auto fterms = std::apply([](const auto&... t) { return std::tuple_cat(force_terms_of(t)...); }, terms);
+  // the terms of the forces on walls (pressure part, rest), when some term's own pairs are not it
+  const auto fterms = std::apply([](const auto&... t) { return std::tuple_cat(force_terms_of<true>(t)...); }, terms);
+  const auto vterms = std::apply([](const auto&... t) { return std::tuple_cat(force_terms_of<false>(t)...); }, terms);
   using FT = detail::TupleTerms<std::decay_t<decltype(fterms)>>;
+  using VT = detail::TupleTerms<std::decay_t<decltype(vterms)>>;
   constexpr bool kForceForm = (detail::HasOwnForceForm<T>::value || ...);
-  constexpr unsigned FAC = (0u | ... | T::kFactors) | (kForceForm ? FT::factors : 0u);
+  constexpr unsigned FAC = (0u | ... | T::kFactors) | (kForceForm ? FT::factors | VT::factors : 0u);
   using L = detail::FieldLayout<D, OF>;
   static_assert(L::n > 0, "run_terms: the terms add to no output");
-  static_assert(!kForceForm || (FT::wall_outputs & ~out::kMomentum) == 0, "force forms add to momentum only");
+  static_assert(!kForceForm || ((FT::wall_outputs | VT::wall_outputs) & ~out::kMomentum) == 0,
+                "force forms add to momentum only");
   constexpr auto seq = std::index_sequence_for<T...>{};
 
   auto& f = sys.fluid();
@@ -220,12 +224,12 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
     const auto q = view(fl, s, d, j, x0, x1, x2, r2, r);
     detail::entry_terms<D, FL ? OF : OW, L, decltype(pressure)::value>(q, terms, st, F, t, seq);
   };
-  // One wall entry of the force-form terms (fst: their States).
-  auto force_entry = [&](const Dest<D>& d, const auto& fst, double* const* F, std::size_t t, std::size_t j, double x0,
-                         double x1, double x2, double r2, double r) EDACSPH_INLINE {
+  // One wall entry of force-form terms ft (fst: their States; O: their wall outputs).
+  auto force_entry = [&](auto O, const auto& ft, const Dest<D>& d, const auto& fst, double* const* F, std::size_t t,
+                         std::size_t j, double x0, double x1, double x2, double r2, double r) EDACSPH_INLINE {
     const auto q = view(std::false_type{}, sw, d, j, x0, x1, x2, r2, r);
-    detail::entry_terms<D, FT::wall_outputs, L>(
-        q, fterms, fst, F, t, std::make_index_sequence<std::tuple_size_v<std::decay_t<decltype(fterms)>>>{});
+    detail::entry_terms<D, decltype(O)::value, L>(
+        q, ft, fst, F, t, std::make_index_sequence<std::tuple_size_v<std::decay_t<decltype(ft)>>>{});
   };
 
   const NeighborList& ff = sys.ff();
@@ -240,7 +244,7 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
   if (capture)
     for (int k = 0; k < 2 * D; ++k) pf[k] = sys.pair_force(k);
   auto capture_row = [&](double* const* F, const PaddedRow& rw, std::size_t i, double mi, auto&& pressure_pass,
-                         auto&& force_pass) {
+                         auto&& force_pass, auto&& rest_pass) {
     const std::size_t e0 = static_cast<std::size_t>(fw.offsets[i]);
     for (int a = 0; a < D; ++a)
       for (std::size_t t = 0; t < rw.n; ++t) pf[a][e0 + t] = mi * F[L::kMom + a][t];
@@ -255,10 +259,27 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
           pf[a][e0 + t] += fp;
           pf[D + a][e0 + t] = fp;
         }
+      if constexpr (std::tuple_size_v<std::decay_t<decltype(vterms)>> > 0) {
+        rest_pass();
+        for (int a = 0; a < D; ++a)
+          for (std::size_t t = 0; t < rw.n; ++t) pf[a][e0 + t] += mi * F[L::kMom + a][t];
+      }
     } else {
-      (void)force_pass;
+      (void)force_pass, (void)rest_pass;
       for (int a = 0; a < D; ++a)
         for (std::size_t t = 0; t < rw.n; ++t) pf[D + a][e0 + t] = mi * F[L::kMom + a][t];
+    }
+  };
+  // A wall row of force-form terms ft (wall outputs O) into F.
+  auto force_row = [&](const auto& ft, auto O, double* const* F, const PaddedRow& rw, const Vec<D>& xi,
+                       const Dest<D>& d, const RowContext<D>& ctx) {
+    if constexpr (kForceForm) {
+      const auto fst = std::apply([&](const auto&... t) { return std::make_tuple(begin_term(t, d, ctx)...); }, ft);
+      row_simd(box, rw, xi, xw,
+               [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
+                   EDACSPH_INLINE { force_entry(O, ft, d, fst, F, t, j, x0, x1, x2, r2, r); });
+    } else {
+      (void)ft, (void)O, (void)F, (void)rw, (void)xi, (void)d, (void)ctx;
     }
   };
   // Rows by blocks of 64, shared out by affinity with stealing (AffineBlocks, parallel.hpp) rather
@@ -319,15 +340,8 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
                                    entry(std::false_type{}, std::true_type{}, sw, d, st, F, t, j, x0, x1, x2, r2, r);
                                  });
                   },
-                  [&] {
-                    if constexpr (kForceForm) {
-                      const auto fst = std::apply(
-                          [&](const auto&... t) { return std::make_tuple(begin_term(t, d, ctx)...); }, fterms);
-                      row_simd(box, rw, xi, xw,
-                               [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
-                                   EDACSPH_INLINE { force_entry(d, fst, F, t, j, x0, x1, x2, r2, r); });
-                    }
-                  });
+                  [&] { force_row(fterms, std::integral_constant<unsigned, FT::wall_outputs>{}, F, rw, xi, d, ctx); },
+                  [&] { force_row(vterms, std::integral_constant<unsigned, VT::wall_outputs>{}, F, rw, xi, d, ctx); });
         }
         if constexpr (L::mom)
           for (int a = 0; a < D; ++a) au[a][i] = sums.total(L::kMom + a) + g[a];
