@@ -92,6 +92,15 @@ RUNS: list[tuple[str, str, dict[str, Any], str, dict[str, Any], int]] = [
         40,
     ),
     ("wcsph-walls-visc", "poiseuille", dict(nx=10, layers=3), "wcsph", dict(alpha=0.05), 40),
+    ("wcsph-dam-3d", "dam_break_3d", dict(nx=6), "wcsph", dict(kernel="wendland2", hdx=1.3), 20),
+    (
+        "edac-dam-3d",
+        "dam_break_3d",
+        dict(nx=6),
+        "edac",
+        dict(kernel="wendland2", hdx=1.3, clamp_wall_pressure=True, av_alpha=0.1),
+        20,
+    ),
 ]
 
 

@@ -349,6 +349,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "The estimate a run is refused by (`edacsph/_memory.py`) against the measured peak RSS of "
         "the run's process.",
         [
+            ("case", "case"),
             ("scheme", "scheme"),
             ("nx", "nx"),
             ("particles", "particles"),

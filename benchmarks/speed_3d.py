@@ -10,6 +10,7 @@ per particle: the difference of the peak resident sizes of the long run and of a
 same code, over the difference of their particle counts.
 
     python benchmarks/speed_3d.py --dx 0.022 --short 5 --long 25 --record
+    python benchmarks/speed_3d.py --codes edacsph        # edacsph alone (no ratio, no record)
 """
 
 from __future__ import annotations
@@ -77,7 +78,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--short", type=int, default=5)
     ap.add_argument("--long", type=int, default=25)
     ap.add_argument("--record", action="store_true", help="file a record under results/")
+    ap.add_argument(
+        "--codes",
+        nargs="+",
+        choices=("edacsph", "pysph"),
+        default=["edacsph", "pysph"],
+        help="the codes run (both for the ratio and a record)",
+    )
     args = ap.parse_args(argv)
+    if args.record and len(args.codes) < 2:
+        ap.error("--record needs both codes (the record holds their ratio)")
     env = dict(os.environ, OMP_NUM_THREADS="1")
     tmp = Path("/tmp") / f"speed3d-{os.getpid()}"
     nx = round(0.55 / args.dx)
@@ -86,12 +96,15 @@ def main(argv: list[str] | None = None) -> int:
         ("edacsph", lambda: run_edacsph(6, 1, env)),
         ("pysph", lambda: run_pysph(0.09, 1, env, tmp)),
     ):
-        runs[code] = dict(tiny=tiny())
+        if code in args.codes:
+            runs[code] = dict(tiny=tiny())
     for steps in (args.short, args.long):  # alternate the codes
         for code, fn in (
             ("edacsph", lambda s: run_edacsph(nx, s, env)),
             ("pysph", lambda s: run_pysph(args.dx, s, env, tmp)),
         ):
+            if code not in runs:
+                continue
             runs[code][steps] = fn(steps)
             print(code, steps, runs[code][steps], flush=True)
     table = []
@@ -110,10 +123,12 @@ def main(argv: list[str] | None = None) -> int:
                 bytes_per_particle=(b["rss"] - t["rss"]) / (b["particles"] - t["particles"]),
             )
         )
-    e, p = table
-    ratio = p["s_per_step"] / e["s_per_step"]
     for row in table:
         print(row)
+    if len(table) < 2:
+        return 0
+    e, p = table
+    ratio = p["s_per_step"] / e["s_per_step"]
     print(f"PySPH step / edacsph step = {ratio:.3g}")
     if args.record:
         rec = record.header("speed_3d", __file__, sys.argv[1:], pysph="1.0b1")

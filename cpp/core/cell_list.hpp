@@ -45,9 +45,8 @@ class CellList {
   const Box<D>& box() const { return box_; }
   std::int64_t num_cells() const { return ncells_; }
   const std::array<std::int64_t, D>& cells_per_axis() const { return nc_; }
-  // Sorted position k -> particle index, and particle index -> sorted position.
+  // Sorted position k -> particle index.
   const std::vector<PIndex>& order() const { return order_; }
-  const std::vector<PIndex>& rank() const { return rank_; }
   const std::vector<Offset>& cell_start() const { return cell_start_; }
   // Wrapped coordinates in sorted order.
   const double* sorted_coords(int a) const { return xs_[a].data(); }
@@ -99,6 +98,24 @@ class CellList {
     return c;
   }
 
+  // Whether a point (wrapped on periodic axes) is farther than the radius from every binned point
+  // along some closed axis: a query from it finds nothing. With a relative margin, so that a point
+  // it passes is farther in the distances of the searches whatever their rounding.
+  bool beyond_reach(const std::array<double, D>& x) const {
+    const double r = radius_ * (1.0 + 1e-9);
+    for (int a = 0; a < D; ++a)
+      if (!box_.periodic[a] && (ext_lo_[a] - x[a] > r || x[a] - ext_hi_[a] > r)) return true;
+    return false;
+  }
+
+  // Free the binning's scratch and the builders' (a cell list binned once, e.g. fixed walls': what
+  // a later build needs is allocated again).
+  void release_scratch() {
+    std::vector<Offset>().swap(counts_);
+    std::vector<std::vector<PIndex>>().swap(scratch_.parts);
+    std::vector<Offset>().swap(scratch_.row_start);
+  }
+
   // Minimum-image squared distance between sorted positions k and m.
   double distance2(std::size_t k, std::size_t m) const {
     double r2 = 0.0;
@@ -127,10 +144,10 @@ class CellList {
     }
     wrap_and_bound(pos, stride, back);
     size_grid();
-    bin();
+    bin(pos, stride);
   }
 
-  // Wrapped coordinates into xs_ (and into *back, if given) and their extent, every axis in one
+  // The extent of the wrapped coordinates (written into *back, if given), every axis in one
   // parallel region; then the first bad point, if any, is reported.
   void wrap_and_bound(const std::array<const double*, D>& pos, std::size_t stride, const std::array<double*, D>* back) {
     const auto n = static_cast<std::int64_t>(n_);
@@ -144,7 +161,6 @@ class CellList {
       const bool per = box_.periodic[a];
       const double blo = box_.lo[a], bhi = box_.hi[a];
       const double* src = pos[a];
-      double* xa = xs_[a].data();
       double* wb = back && per ? (*back)[a] : nullptr;
       double l = std::numeric_limits<double>::infinity(), h = -l;  // this thread's share
       std::int64_t b = n;
@@ -156,7 +172,6 @@ class CellList {
           continue;
         }
         const double w = per ? box_.wrap(x, a) : x;
-        xa[i] = w;
         if (wb) wb[i] = w;
         l = std::min(l, w);
         h = std::max(h, w);
@@ -168,6 +183,10 @@ class CellList {
         hi[a] = std::max(hi[a], h);
         bad[a] = std::min(bad[a], b);
       }
+    }
+    for (int a = 0; a < D; ++a) {
+      ext_lo_[a] = lo[a];
+      ext_hi_[a] = hi[a];
     }
     for (int a = 0; a < D; ++a) {
       if (bad[a] < n) {
@@ -216,10 +235,17 @@ class CellList {
     }
   }
 
-  std::int64_t cell_index(std::size_t i) const {
+  // Wrapped coordinate a of point i (wrap is the identity on closed axes and on wrapped values, so
+  // positions already wrapped into *back read the same).
+  static double coord(const Box<D>& box, const std::array<const double*, D>& pos, std::size_t stride, int a,
+                      std::size_t i) {
+    return box.wrap(pos[a][i * stride], a);
+  }
+
+  std::int64_t cell_index(const std::array<const double*, D>& pos, std::size_t stride, std::size_t i) const {
     std::int64_t c = 0;
     for (int a = 0; a < D; ++a) {
-      auto ca = static_cast<std::int64_t>((xs_[a][i] - glo_[a]) * inv_w_[a]);
+      auto ca = static_cast<std::int64_t>((coord(box_, pos, stride, a, i) - glo_[a]) * inv_w_[a]);
       ca = std::clamp<std::int64_t>(ca, 0, nc_[a] - 1);  // points on the upper face
       c = c * nc_[a] + ca;
     }
@@ -230,14 +256,13 @@ class CellList {
   // A stable counting sort by cell, in parallel: each thread counts the cells of its contiguous
   // chunk of particles, the chunks' counts are laid out cell by cell in thread order, and each
   // thread scatters its chunk in order. Particles keep their relative order within a cell, so the
-  // result is the same as a serial stable sort whatever the thread count.
-  void bin() {
-    std::vector<std::int64_t>& cell = cell_unsorted_;
-    cell.resize(n_);
+  // result is the same as a serial stable sort whatever the thread count. The cell of a point is
+  // found again in the scatter rather than kept (8 bytes a point less), and the sorted coordinates
+  // are gathered from the input at the end.
+  void bin(const std::array<const double*, D>& pos, std::size_t stride) {
     cell_start_.assign(static_cast<std::size_t>(ncells_) + 1, 0);
     const auto n = static_cast<std::int64_t>(n_);
     order_.resize(n_);
-    rank_.resize(n_);
     cell_sorted_.resize(n_);
     const auto nc = static_cast<std::size_t>(ncells_);
     // The per-thread counts cost nthreads x ncells: only when the grid is not much larger than
@@ -250,11 +275,7 @@ class CellList {
       const std::int64_t chunk = (n + nt - 1) / nt;
       const std::int64_t i0 = std::min(n, t * chunk), i1 = std::min(n, i0 + chunk);
       Offset* cnt = counts_.data() + static_cast<std::size_t>(t) * nc;
-      for (std::int64_t i = i0; i < i1; ++i) {
-        const std::int64_t c = cell_index(static_cast<std::size_t>(i));
-        cell[static_cast<std::size_t>(i)] = c;
-        ++cnt[c];
-      }
+      for (std::int64_t i = i0; i < i1; ++i) ++cnt[cell_index(pos, stride, static_cast<std::size_t>(i))];
 #pragma omp barrier
 #pragma omp single
       {
@@ -272,20 +293,20 @@ class CellList {
         cell_start_[nc] = run;
       }
       for (std::int64_t i = i0; i < i1; ++i) {
-        const auto iu = static_cast<std::size_t>(i);
-        const auto k = static_cast<std::size_t>(cnt[cell[iu]]++);
+        const std::int64_t c = cell_index(pos, stride, static_cast<std::size_t>(i));
+        const auto k = static_cast<std::size_t>(cnt[c]++);
         order_[k] = static_cast<PIndex>(i);
-        rank_[iu] = static_cast<PIndex>(k);
-        cell_sorted_[k] = cell[iu];
+        cell_sorted_[k] = c;
       }
     }
-    Column& tmp = tmp_;
-    tmp.resize(n_);
+#pragma omp parallel  // one region for every axis
     for (int a = 0; a < D; ++a) {
-      const double* src = xs_[a].data();
-#pragma omp parallel for schedule(static)
-      for (std::int64_t k = 0; k < n; ++k) tmp[static_cast<std::size_t>(k)] = src[order_[static_cast<std::size_t>(k)]];
-      xs_[a].swap(tmp);
+      double* xa = xs_[a].data();
+#pragma omp for schedule(static) nowait
+      for (std::int64_t k = 0; k < n; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        xa[ku] = coord(box_, pos, stride, a, static_cast<std::size_t>(order_[ku]));
+      }
     }
   }
 
@@ -298,11 +319,10 @@ class CellList {
   std::array<std::int64_t, D> nc_{};
   std::int64_t ncells_ = 0;
   std::vector<Offset> cell_start_;
-  std::vector<PIndex> order_, rank_;
+  std::vector<PIndex> order_;
+  std::array<double, D> ext_lo_{}, ext_hi_{};  // the binned points' extent
   std::vector<std::int64_t> cell_sorted_;
   std::array<Column, D> xs_;
-  std::vector<std::int64_t> cell_unsorted_;  // scratch of bin()
-  Column tmp_;
 
  public:
   // Scratch space of the neighbour builders (neighbors.hpp), kept with the cell list so that

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <memory>
 #include <type_traits>
 #include <vector>
@@ -105,6 +106,7 @@ struct Candidates {
   std::vector<PIndex> id;
   std::vector<std::int32_t> keep;
   std::vector<double> r2, kept_r2;  // squared distances of every / of the kept candidates (row sums)
+  std::vector<PIndex> row;          // one row's entries (build_neighbor_list_in_place)
   std::size_t n = 0, cap = 0;
 };
 #if defined(__GNUC__)
@@ -126,6 +128,7 @@ void gather_candidates(const CellList<D>& cells, const Stencil& st, Candidates& 
     c.keep.resize(c.cap);
     c.r2.resize(c.cap);
     c.kept_r2.resize(c.cap);
+    c.row.resize(c.cap);
   }
   // The buffer is per thread and shared by 2D and 3D searches: a 2D search may have grown cap with
   // room for 2 rows only.
@@ -389,6 +392,98 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
   });
 }
 
+// The list of build_neighbor_list (the same rows, bitwise), written into `out` without a staging
+// copy of its entries: each row i gets a slot of len[i] entries in out.indices (len: the caller's
+// expected row lengths, e.g. the last build's with a margin), the rows found in cell-sorted order
+// are copied into their slots, and the slots are then closed up, left to right, into the CSR
+// layout. Peak memory: the list and its margin, where build_neighbor_list holds the list twice
+// (its per-block parts and the list). A row longer than its slot makes the pass run again with
+// slots of the exact lengths the pass found (so a first build, len empty, is a counting pass and
+// a filling one). On return len holds the row lengths. Returns the number of passes (1 or 2).
+template <int D, class RowFn = NoRowFn>
+int build_neighbor_list_in_place(const CellList<D>& cells, bool include_self, NeighborList& out,
+                                 std::vector<PIndex>& len, RowFn&& row_done = {}) {
+  constexpr bool kR2 = !std::is_same_v<std::decay_t<RowFn>, NoRowFn>;
+  const std::size_t n = cells.size();
+  const double r2max = cells.radius() * cells.radius();
+  const std::size_t nblocks = (n + detail::kRowBlock - 1) / detail::kRowBlock;
+  detail::ScratchLease<D> lease(cells);
+  auto& sc = lease.get();
+  const auto& order = cells.order();
+  const std::array<double, D> L = detail::box_lengths(cells.box());
+  const auto nb = static_cast<std::int64_t>(nblocks);
+  if (len.size() != n) len.assign(n, 0);
+  out.offsets.resize(n + 1);
+  out.offsets[0] = 0;
+  int passes = 0;
+  for (;;) {
+    ++passes;
+    // slots: offsets[i] is the start of row i's slot of len[i] entries
+    Offset* off = out.offsets.data();
+    const PIndex* cap = len.data();
+    const auto nn = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) off[i + 1] = cap[i];
+    detail::inclusive_scan_parallel(off + 1, n, sc.scan_totals);
+    const auto total = static_cast<std::size_t>(off[n]);
+    if (total > out.indices.capacity()) {
+      // the old entries are not needed (every row is written again): freed rather than copied
+      // into the new buffer, with room for the margins of the builds that follow
+      std::vector<PIndex>().swap(out.indices);
+      out.indices.reserve(total + total / 16 + 4 * n);
+    }
+    out.indices.resize(total);
+    std::atomic<bool> overflow{false};
+    // blocks by affinity, as build_neighbor_list: a thread finds about the rows it later reads
+    AffineBlocks blocks(nb);
+#pragma omp parallel
+    blocks.run([&](std::int64_t b) {
+      detail::Candidates& cand = detail::thread_candidates();
+      detail::Stencil st;
+      std::int64_t cur = -1;
+      bool over = false;
+      const std::size_t k0 = static_cast<std::size_t>(b) * detail::kRowBlock, k1 = std::min(n, k0 + detail::kRowBlock);
+      for (std::size_t k = k0; k < k1; ++k) {
+        const std::int64_t cell = cells.cell_of_sorted(k);
+        if (cell != cur) {
+          detail::make_stencil(cells, cell, st);
+          detail::gather_candidates(cells, st, cand);
+          cur = cell;
+        }
+        std::array<double, D> xi{};
+        for (int a = 0; a < D; ++a) xi[a] = cells.sorted_coords(a)[k];
+        PIndex* row = cand.row.data();
+        const std::size_t m = include_self
+                                  ? detail::select_dispatch<D, false, kR2>(st.image, cand, xi, L, r2max, 0, row)
+                                  : detail::select_dispatch<D, true, kR2>(st.image, cand, xi, L, r2max, order[k], row);
+        const auto i = static_cast<std::size_t>(order[k]);
+        if constexpr (kR2) row_done(i, cand.kept_r2.data(), m);
+        if (m <= static_cast<std::size_t>(len[i]))
+          std::copy(row, row + m, out.indices.data() + off[i]);
+        else
+          over = true;
+        len[i] = static_cast<PIndex>(m);
+      }
+      if (over) overflow.store(true, std::memory_order_relaxed);
+    });
+    if (!overflow.load()) break;  // else len holds the exact lengths: the next pass fits
+  }
+  // Close up the slots: row i moves from its slot start to the sum of the lengths before it, which
+  // is never beyond it (each row fits its slot), so a forward pass reads every row before any
+  // other row is written over it.
+  Offset dst = 0;
+  PIndex* idx = out.indices.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Offset src = out.offsets[i];
+    out.offsets[i] = dst;
+    if (src != dst) std::copy(idx + src, idx + src + len[i], idx + dst);
+    dst += len[i];
+  }
+  out.offsets[n] = dst;
+  out.indices.resize(static_cast<std::size_t>(dst));
+  return passes;
+}
+
 // For each of n target points (coordinates tgt[a][i]), every binned point of `cells` closer than the
 // radius: a list from one particle array to another (fluid -> wall, wall -> fluid).
 template <int D>
@@ -415,6 +510,10 @@ void build_query_list(const CellList<D>& cells, const CCols<D>& tgt, std::size_t
       Vec<D> x;
       std::array<double, D> xi{};
       for (int a = 0; a < D; ++a) xi[a] = x[a] = box.periodic[a] ? box.wrap(tgt[a][i], a) : tgt[a][i];
+      if (cells.beyond_reach(xi)) {  // an empty row (walls far from the fluid), without a search
+        out.offsets[i + 1] = 0;
+        continue;
+      }
       const std::int64_t cell = cells.cell_of_point(x);
       if (cell != cur) {
         detail::make_stencil(cells, cell, st);

@@ -3,12 +3,13 @@ allocated, against what the machine has: a run too large is refused with both fi
 being killed by the kernel part-way.
 
 Per particle (docs/schemes.md, "Memory"): every property the scheme allocates (8 bytes each), its
-neighbour lists (the full fluid-fluid list holds every neighbour once per row as a 4-byte index,
-and the parallel build keeps its per-block parts, another 4 bytes; 8-byte row offsets), the cell
-list (order, rank, two cell keys and the sorted coordinates), the stages' per-particle work
-arrays and the set-up's temporaries (the one calibrated term). The neighbour count is that of a
-lattice at spacing dx inside the kernel support. A lattice being built also holds its meshgrid
-and the stacked coordinates.
+neighbour lists (the full fluid-fluid list holds every neighbour once per row as a 4-byte index;
+it is built in place, in slots of the last build's row length plus 1/16 and 4 entries, and
+keeps each row's length, 4 bytes, beside its 8-byte row offset; walls keep no list among
+themselves), the cell list (order, cell key and the sorted coordinates), the stages'
+per-particle work arrays and the set-up's temporaries (the one calibrated term). The neighbour
+count is that of a lattice at spacing dx inside the kernel support. A lattice being built also
+holds its meshgrid and the stacked coordinates.
 """
 
 from __future__ import annotations
@@ -59,18 +60,25 @@ def neighbours(scheme: Any, dim: int) -> float:
 
 
 def bytes_per_particle(scheme: Any, dim: int, skin: float = 0.0) -> float:
-    """Estimated bytes per fluid particle of a run with ``scheme`` (walls cost about as much);
-    with a neighbour-list skin (a fraction of h), also the kept list with the skin and its
-    pruning's staging (4 bytes an entry each) and the positions of the last build."""
+    """Estimated bytes per fluid particle of a run with ``scheme`` (a wall particle costs less:
+    fewer properties and no list of its own); with a neighbour-list skin (a fraction of h), also
+    the kept list with the skin (in place, as above), its pruning's staging (4 bytes an entry)
+    and the positions of the last build."""
     props = _BASE_PROPS + dim - 2 + len(scheme.fluid_properties(dim))
-    lists = 8.0 * neighbours(scheme, dim) + 8.0
-    cells = 4 + 4 + 8 + 8 + 8 * dim
+    lists = _in_place_list(neighbours(scheme, dim))
+    cells = 4 + 8 + 8 * dim
     extra = 0.0
     if skin > 0:
         r = (scheme.kernel.support_factor + skin) * scheme.hdx
         kept = math.pi * r * r if dim == 2 else 4.0 / 3.0 * math.pi * r**3
-        extra = 8.0 * kept + 8.0 + 8.0 * dim
+        extra = _in_place_list(kept) + 4.0 * kept + 8.0 * dim
     return 8.0 * (props + _WORK_ARRAYS + _SETUP_ARRAYS) + lists + cells + extra
+
+
+def _in_place_list(entries: float) -> float:
+    """Bytes per row of a list built in place: 4-byte entries in slots of 17/16 of the row and
+    4 entries more, the 8-byte row offset and the 4-byte row length."""
+    return 4.0 * (entries * 17.0 / 16.0 + 4.0) + 8.0 + 4.0
 
 
 def lattice_bytes(dim: int) -> float:

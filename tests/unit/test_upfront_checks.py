@@ -61,7 +61,11 @@ def test_estimate_scales_with_the_scheme():
     heavy = _memory.bytes_per_particle(schemes.get("edac-tv"), 2)
     wide = _memory.bytes_per_particle(schemes.get("edac", hdx=1.3), 2)
     assert light < heavy and _memory.bytes_per_particle(schemes.get("edac"), 2) < wide
-    assert _memory.bytes_per_particle(schemes.get("edac"), 3) > 2 * heavy
+    # a 4-byte index per neighbour: the 3D support holds about 113 lattice neighbours, 2D 28
+    edac = schemes.get("edac")
+    n2, n3 = _memory.neighbours(edac, 2), _memory.neighbours(edac, 3)
+    grow = _memory.bytes_per_particle(edac, 3) - _memory.bytes_per_particle(edac, 2)
+    assert 4 * (n3 - n2) < grow < 8 * (n3 - n2)
 
 
 def test_cavity_without_reference_is_told_before_the_run(tmp_path):

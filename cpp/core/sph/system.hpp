@@ -12,9 +12,15 @@
 // order). The wall-fluid and wall-wall lists keep the skin: the loops over them weigh every
 // source by the kernel, which is exactly zero beyond the support.
 //
-// Walls: walls are assumed not to move (they may carry a prescribed velocity), so their lists to
-// each other are built once and the displacement test looks at the fluid only. Code that moves or
-// replaces wall particles must call walls_changed(): the next update then rebuilds every list.
+// Walls: walls are assumed not to move (they may carry a prescribed velocity), so their cell list
+// is built once and the displacement test looks at the fluid only. Code that moves or replaces
+// wall particles must call walls_changed(): the next update then rebuilds every list. The walls'
+// list among themselves is not kept: only the walls' own kernel sums use it (the wall-wall part of
+// their number density, the wall normals), which are found once from a list built for them and
+// freed (kept, and rebuilt at each change, for walls that have moved: they change every step).
+//
+// Memory: the fluid-fluid list is built in place (build_neighbor_list_in_place: slots sized from
+// the last build's row lengths), so that a build never holds the list twice.
 #pragma once
 
 #include <cmath>
@@ -84,7 +90,15 @@ class System {
   const NeighborList& ff() const { return check_lists(), ff_; }
   const NeighborList& fw() const { return check_lists(), fw_; }
   const NeighborList& wf() const { return check_lists(), wf_; }
-  const NeighborList& ww() const { return check_lists(), ww_; }
+  // The walls' list among themselves (not kept by the system: built here, a copy for inspection).
+  NeighborList wall_wall_list() const {
+    check_lists();
+    NeighborList ww;
+    if (has_wall()) build_neighbor_list(wcells_, true, ww);
+    return ww;
+  }
+  // Passes of the in-place fluid-fluid builds beyond one per build (rows longer than their slots).
+  std::int64_t list_refills() const { return refills_; }
 
   // Throws unless the lists were built for the arrays as they are now: a stage on lists built for
   // other particle counts (an array resized from Python, rows replaced by an open boundary) would
@@ -189,6 +203,7 @@ class System {
     fcells_.build(box_, list_radius(), xr, fluid_->size());
     walls_built_ = false;
     ff_sigma_ready_ = false;
+    row_len_.clear();
     build_lists(xr, false, ffv_, fwv_);
   }
   // Number of list builds so far (every update_neighbors without a skin).
@@ -199,6 +214,29 @@ class System {
   // then build every list into ff, fw and the wall lists.
   void rebuild_lists(bool reorder, bool fluid_density, NeighborList& ff, NeighborList& fw) {
     fcells_.build_wrapping(box_, list_radius(), fluid_->positions(), fluid_->size());  // wraps the fluid too
+    // the slots of the in-place build: the last build's row lengths with a margin, moved with the
+    // particles when they are sorted (rows replaced: as replace_fluid_rows mapped them); another
+    // particle count: unknown (a counting pass)
+    const std::size_t n = fluid_->size();
+    const auto nn = static_cast<std::int64_t>(n);
+    const PIndex* perm = reorder ? fcells_.order().data() : nullptr;
+    if (!fluid_changed_ && ff.offsets.size() == n + 1) {
+      row_len_.resize(n);
+      const Offset* off = ff.offsets.data();
+      PIndex* len = row_len_.data();
+#pragma omp parallel for schedule(static)
+      for (std::int64_t k = 0; k < nn; ++k) {
+        const auto j = static_cast<std::size_t>(perm ? perm[k] : k);
+        len[k] = row_slot(static_cast<PIndex>(off[j + 1] - off[j]));
+      }
+    } else if (fluid_changed_ && row_len_.size() == n && perm) {
+      row_len_tmp_.resize(n);
+#pragma omp parallel for schedule(static)
+      for (std::int64_t k = 0; k < nn; ++k) row_len_tmp_[k] = row_len_[perm[k]];
+      row_len_.swap(row_len_tmp_);
+    } else if (row_len_.size() != n) {
+      row_len_.clear();
+    }
     if (reorder) {
       fluid_->permute(fcells_.order().data(), fluid_->size());
       fcells_.build(box_, list_radius(), fluid_->cpositions(), fluid_->size());
@@ -250,6 +288,17 @@ class System {
   // (`fluid_changed()` says so until then), and no stage may run before it.
   template <class IndexT>
   void replace_fluid_rows(const IndexT* rows, std::size_t n) {
+    // the next build's slots: each new row's old row length, with a margin
+    const NeighborList& last = skin_ > 0.0 ? ffv_ : ff_;
+    if (!fluid_changed_ && last.offsets.size() == fluid_->size() + 1) {
+      row_len_.resize(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const auto j = static_cast<std::size_t>(rows[k]);
+        row_len_[k] = j < fluid_->size() ? row_slot(static_cast<PIndex>(last.offsets[j + 1] - last.offsets[j])) : 0;
+      }
+    } else {
+      row_len_.clear();
+    }
     fluid_->take(rows, n);
     ff_sigma_ready_ = false;
     fluid_changed_ = true;
@@ -261,6 +310,7 @@ class System {
   void walls_changed() {
     walls_built_ = false;
     lists_valid_ = false;
+    walls_moved_ = true;
   }
 
   // Forces on wall particles. With capture on, the rate driver keeps, for every entry e of the
@@ -330,14 +380,13 @@ class System {
   void wall_normals(const K& kern) {
     if (!has_wall() || normals_ready_) return;
     check_lists();
-    if (ww_.offsets.size() != wall_->size() + 1)
-      throw InputError("wall_normals: the wall lists are not built (call update_neighbors first)");
     auto& w = *wall_;
     const auto xw = w.cpositions();
     const auto n = mcols<D>(w, Names<D>::normal);
+    const NeighborList& ww = wall_wall(kern);
     for_each_particle(w.size(), [&](std::size_t k) {
       Vec<D> s = Vec<D>::Zero();
-      for_each_pair(box_, ww_, k, load<D>(xw, k), xw, [&](const Pair<D>& q) {
+      for_each_pair(box_, ww, k, load<D>(xw, k), xw, [&](const Pair<D>& q) {
         if (q.r > 0.0) s += kern.F(q.r) * q.xij;  // F < 0: F x_kw' points towards w'
       });
       const double len = s.norm();
@@ -345,6 +394,7 @@ class System {
       store<D>(n, k, len > tiny ? Vec<D>(s / len) : Vec<D>::Zero());
     });
     normals_ready_ = true;
+    drop_wall_wall();
   }
 
   // sigma = sum_j W_ij over fluid and walls, for fluid and (with `wall_sigma`, if any) wall
@@ -379,11 +429,17 @@ class System {
     });
     if (!walls || !wall_sigma) return;
     double* sw = wall_->data("sigma");
+    // the wall-wall sums are fixed with the walls: found once (row_kernel_sum adds its row's total
+    // to what it is given, so s + that total is the sum it would continue with)
+    if (!ww_sigma_ready_) {
+      wall_wall(kern);
+      drop_wall_wall();
+    }
+    const double* self = ww_sigma_.data();
     for_each_particle_rows(wall_->size(), [&](std::size_t w, RowScratch& rs) {
       const Vec<D> xi = load<D>(xw, w);
-      double s = row_kernel_sum(box_, wf_, w, xi, xf, kern, rs, 0.0);
-      s = row_kernel_sum(box_, ww_, w, xi, xw, kern, rs, s);
-      sw[w] = s;
+      const double s = row_kernel_sum(box_, wf_, w, xi, xf, kern, rs, 0.0);
+      sw[w] = s + self[w];
     });
   }
 
@@ -429,22 +485,27 @@ class System {
         // the kernel values overwrite the distances in the builder's scratch (no per-row lookup of
         // a thread-local buffer: in a shared library each costs a call); beyond the support (a
         // skin's entries) the kernel is exactly 0
-        build_neighbor_list(fcells_, true, ff, [&kern, out](std::size_t i, double* r2, std::size_t m) {
+        refills_ += build_neighbor_list_in_place(fcells_, true, ff, row_len_,
+                                                 [&kern, out](std::size_t i, double* r2, std::size_t m) {
 #pragma omp simd
-          for (std::size_t t = 0; t < m; ++t) r2[t] = eq::number_density_term(kern, std::sqrt(r2[t]));
-          out[i] = lane_sum(r2, m);
-        });
+                                                   for (std::size_t t = 0; t < m; ++t)
+                                                     r2[t] = eq::number_density_term(kern, std::sqrt(r2[t]));
+                                                   out[i] = lane_sum(r2, m);
+                                                 }) -
+                    1;
       });
       ff_sigma_ready_ = true;
     } else {
-      build_neighbor_list(fcells_, true, ff);
+      refills_ += build_neighbor_list_in_place(fcells_, true, ff, row_len_) - 1;
     }
     if (has_wall()) {
-      if (!walls_built_ || ww_.offsets.size() != wall_->size() + 1) {  // a resized wall: rebuilt too
+      if (!walls_built_ || wcells_.size() != wall_->size()) {  // a resized wall: rebuilt too
         wcells_.build(box_, rl, wall_->cpositions(), wall_->size());
-        build_neighbor_list(wcells_, true, ww_);
+        if (!walls_moved_) wcells_.release_scratch();  // binned once
         walls_built_ = true;
         normals_ready_ = false;
+        ww_sigma_ready_ = false;
+        ww_built_ = false;
       }
       build_query_list(wcells_, xs, fluid_->size(), fw);
       build_query_list(fcells_, wall_->cpositions(), wall_->size(), wf_);
@@ -458,6 +519,42 @@ class System {
     built_nf_ = fluid_->size();
     built_nw_ = wall_ ? wall_->size() : 0;
     lists_valid_ = true;
+  }
+
+  // A row's slot in an in-place build: its last length and a margin (rows change by a few entries
+  // a step; a longer one costs another pass).
+  static PIndex row_slot(PIndex last) { return last + last / 16 + 4; }
+
+  // The walls' list among themselves (built if it is not), with the walls' own kernel sums
+  // sum_w' W_ww' (ww_sigma_) found over it. K is the system's kernel (the stages are called with it).
+  template <class K>
+  const NeighborList& wall_wall(const K& kern) {
+    if (!ww_built_) {
+      if (ww_len_.size() == wall_->size())  // walls that move: the last build's rows and a margin
+        for (auto& l : ww_len_) l = row_slot(l);
+      build_neighbor_list_in_place(wcells_, true, ww_, ww_len_);
+      ww_built_ = true;
+    }
+    if (!ww_sigma_ready_) {
+      const auto xw = wall_->cpositions();
+      ww_sigma_.resize(wall_->size());
+      double* out = ww_sigma_.data();
+      for_each_particle_rows(wall_->size(), [&](std::size_t w, RowScratch& rs) {
+        out[w] = row_kernel_sum(box_, ww_, w, load<D>(xw, w), xw, kern, rs, 0.0);
+      });
+      ww_sigma_ready_ = true;
+    }
+    return ww_;
+  }
+  // Free the walls' list among themselves, unless the walls move (then it is rebuilt every step).
+  void drop_wall_wall() {
+    if (walls_moved_) return;
+    std::vector<PIndex>().swap(ww_.indices);
+    std::vector<Offset>().swap(ww_.offsets);
+    std::vector<PIndex>().swap(ww_len_);
+    ww_.offsets.assign(1, 0);
+    ww_built_ = false;
+    wcells_.release_scratch();
   }
 
   // Wrap the fluid on periodic axes (as a build would) and tell whether the lists with a skin are
@@ -502,6 +599,12 @@ class System {
   std::vector<Offset> prune_scan_;
   bool walls_built_ = false;
   bool normals_ready_ = false;  // wall_normals computed for the current wall lists
+  bool walls_moved_ = false;    // walls_changed() was called: walls that move keep their lists
+  bool ww_built_ = false, ww_sigma_ready_ = false;
+  std::vector<double> ww_sigma_;          // the walls' own kernel sums sum_w' W_ww' (number_density)
+  std::vector<PIndex> row_len_, ww_len_;  // row lengths, the slots of the in-place builds
+  std::vector<PIndex> row_len_tmp_;
+  std::int64_t refills_ = 0;
   double skin_ = 0.0;
   bool lists_valid_ = false;  // lists with a skin: built, and no wall changed since
   std::int64_t builds_ = 0;
