@@ -59,8 +59,9 @@ void export_system(py::module_& m, const char* name) {
       .def_property_readonly("list_radius", &S::list_radius)
       .def_property_readonly("builds", &S::builds, "Number of list builds so far.")
       .def_property_readonly("list_refills", &S::list_refills,
-                             "Passes of the fluid-fluid list builds beyond one per build: a first build "
-                             "counts its rows first, a later one whose row outgrew its slot runs again.")
+                             "Passes of the list builds (fluid-fluid, fluid-wall, wall-fluid) beyond one "
+                             "per build: a first build counts its rows first, a list with a row that "
+                             "outgrew its slot passes again.")
       .def("restore_lists", &S::restore_lists, release(),
            "Rebuild the lists with a skin from the positions of their last build (a restart).")
       .def("capture_wall_forces", &S::capture_wall_forces, py::arg("on"),

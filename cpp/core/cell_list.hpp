@@ -50,7 +50,7 @@ class CellList {
   const std::vector<Offset>& cell_start() const { return cell_start_; }
   // Wrapped coordinates in sorted order.
   const double* sorted_coords(int a) const { return xs_[a].data(); }
-  std::int64_t cell_of_sorted(std::size_t k) const { return cell_sorted_[k]; }
+  std::int64_t cell_of_sorted(std::size_t k) const { return cell_sorted_[k]; }  // kept in 32 bits
 
   // Call f(c) for every distinct cell c in the 3^D stencil around cell `cell`.
   template <class F>
@@ -213,7 +213,9 @@ class CellList {
 
   void size_grid() {
     // Cells at least `radius` wide; coarsen only if the grid would hold far more cells than points.
-    const double max_cells = std::max<double>(1024.0, 4.0 * static_cast<double>(n_));
+    // (and at most 2^31 - 1 cells: cell keys are kept in 32 bits)
+    const double max_cells = std::min<double>(std::max<double>(1024.0, 4.0 * static_cast<double>(n_)),
+                                              static_cast<double>(std::numeric_limits<std::int32_t>::max()));
     double width = radius_;
     for (;;) {
       double total = 1.0;
@@ -296,7 +298,7 @@ class CellList {
         const std::int64_t c = cell_index(pos, stride, static_cast<std::size_t>(i));
         const auto k = static_cast<std::size_t>(cnt[c]++);
         order_[k] = static_cast<PIndex>(i);
-        cell_sorted_[k] = c;
+        cell_sorted_[k] = static_cast<std::int32_t>(c);
       }
     }
 #pragma omp parallel  // one region for every axis
@@ -321,7 +323,7 @@ class CellList {
   std::vector<Offset> cell_start_;
   std::vector<PIndex> order_;
   std::array<double, D> ext_lo_{}, ext_hi_{};  // the binned points' extent
-  std::vector<std::int64_t> cell_sorted_;
+  std::vector<std::int32_t> cell_sorted_;
   std::array<Column, D> xs_;
 
  public:

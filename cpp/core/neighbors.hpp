@@ -392,6 +392,64 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
   });
 }
 
+namespace detail {
+// The in-place fill of a list of n rows (build_neighbor_list_in_place, build_query_list_in_place):
+// slots of len[i] entries, then find_rows(put, over) finds every row, calling put(i, row, m, over)
+// with each (copied into its slot if it fits, else `over` set); passes again with the exact
+// lengths if some row did not fit; then closes up the slots. Returns the number of passes.
+template <class FindRows>
+int fill_in_place(std::size_t n, NeighborList& out, std::vector<PIndex>& len, std::vector<Offset>& scan_totals,
+                  FindRows&& find_rows) {
+  if (len.size() != n) len.assign(n, 0);
+  out.offsets.resize(n + 1);
+  out.offsets[0] = 0;
+  const auto nn = static_cast<std::int64_t>(n);
+  int passes = 0;
+  for (;;) {
+    ++passes;
+    // slots: offsets[i] is the start of row i's slot of len[i] entries
+    Offset* off = out.offsets.data();
+    PIndex* cap = len.data();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < nn; ++i) off[i + 1] = cap[i];
+    inclusive_scan_parallel(off + 1, n, scan_totals);
+    const auto total = static_cast<std::size_t>(off[n]);
+    if (total > out.indices.capacity()) {
+      // the old entries are not needed (every row is written again): freed rather than copied
+      // into the new buffer, with room for the margins of the builds that follow
+      std::vector<PIndex>().swap(out.indices);
+      out.indices.reserve(total + total / 16 + 2 * n);
+    }
+    out.indices.resize(total);
+    PIndex* idx = out.indices.data();
+    auto put = [off, cap, idx](std::size_t i, const PIndex* row, std::size_t m, bool& over) {
+      if (m <= static_cast<std::size_t>(cap[i]))
+        std::copy(row, row + m, idx + off[i]);
+      else
+        over = true;
+      cap[i] = static_cast<PIndex>(m);
+    };
+    std::atomic<bool> overflow{false};
+    find_rows(put, overflow);
+    if (!overflow.load()) break;  // else len holds the exact lengths: the next pass fits
+  }
+  // Close up the slots: row i moves from its slot start to the sum of the lengths before it, which
+  // is never beyond it (each row fits its slot), so a forward pass reads every row before any
+  // other row is written over it.
+  Offset dst = 0;
+  PIndex* idx = out.indices.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Offset src = out.offsets[i];
+    out.offsets[i] = dst;
+    if (src != dst) std::copy(idx + src, idx + src + len[i], idx + dst);
+    dst += len[i];
+  }
+  out.offsets[n] = dst;
+  out.indices.resize(static_cast<std::size_t>(dst));
+  return passes;
+}
+}  // namespace detail
+
 // The list of build_neighbor_list (the same rows, bitwise), written into `out` without a staging
 // copy of its entries: each row i gets a slot of len[i] entries in out.indices (len: the caller's
 // expected row lengths, e.g. the last build's with a margin), the rows found in cell-sorted order
@@ -406,34 +464,11 @@ int build_neighbor_list_in_place(const CellList<D>& cells, bool include_self, Ne
   constexpr bool kR2 = !std::is_same_v<std::decay_t<RowFn>, NoRowFn>;
   const std::size_t n = cells.size();
   const double r2max = cells.radius() * cells.radius();
-  const std::size_t nblocks = (n + detail::kRowBlock - 1) / detail::kRowBlock;
+  const auto nb = static_cast<std::int64_t>((n + detail::kRowBlock - 1) / detail::kRowBlock);
   detail::ScratchLease<D> lease(cells);
-  auto& sc = lease.get();
   const auto& order = cells.order();
   const std::array<double, D> L = detail::box_lengths(cells.box());
-  const auto nb = static_cast<std::int64_t>(nblocks);
-  if (len.size() != n) len.assign(n, 0);
-  out.offsets.resize(n + 1);
-  out.offsets[0] = 0;
-  int passes = 0;
-  for (;;) {
-    ++passes;
-    // slots: offsets[i] is the start of row i's slot of len[i] entries
-    Offset* off = out.offsets.data();
-    const PIndex* cap = len.data();
-    const auto nn = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < nn; ++i) off[i + 1] = cap[i];
-    detail::inclusive_scan_parallel(off + 1, n, sc.scan_totals);
-    const auto total = static_cast<std::size_t>(off[n]);
-    if (total > out.indices.capacity()) {
-      // the old entries are not needed (every row is written again): freed rather than copied
-      // into the new buffer, with room for the margins of the builds that follow
-      std::vector<PIndex>().swap(out.indices);
-      out.indices.reserve(total + total / 16 + 4 * n);
-    }
-    out.indices.resize(total);
-    std::atomic<bool> overflow{false};
+  return detail::fill_in_place(n, out, len, lease.get().scan_totals, [&](auto& put, std::atomic<bool>& overflow) {
     // blocks by affinity, as build_neighbor_list: a thread finds about the rows it later reads
     AffineBlocks blocks(nb);
 #pragma omp parallel
@@ -458,30 +493,11 @@ int build_neighbor_list_in_place(const CellList<D>& cells, bool include_self, Ne
                                   : detail::select_dispatch<D, true, kR2>(st.image, cand, xi, L, r2max, order[k], row);
         const auto i = static_cast<std::size_t>(order[k]);
         if constexpr (kR2) row_done(i, cand.kept_r2.data(), m);
-        if (m <= static_cast<std::size_t>(len[i]))
-          std::copy(row, row + m, out.indices.data() + off[i]);
-        else
-          over = true;
-        len[i] = static_cast<PIndex>(m);
+        put(i, row, m, over);
       }
       if (over) overflow.store(true, std::memory_order_relaxed);
     });
-    if (!overflow.load()) break;  // else len holds the exact lengths: the next pass fits
-  }
-  // Close up the slots: row i moves from its slot start to the sum of the lengths before it, which
-  // is never beyond it (each row fits its slot), so a forward pass reads every row before any
-  // other row is written over it.
-  Offset dst = 0;
-  PIndex* idx = out.indices.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Offset src = out.offsets[i];
-    out.offsets[i] = dst;
-    if (src != dst) std::copy(idx + src, idx + src + len[i], idx + dst);
-    dst += len[i];
-  }
-  out.offsets[n] = dst;
-  out.indices.resize(static_cast<std::size_t>(dst));
-  return passes;
+  });
 }
 
 // For each of n target points (coordinates tgt[a][i]), every binned point of `cells` closer than the
@@ -535,6 +551,47 @@ void build_query_list(const CellList<D>& cells, const CCols<D>& tgt, std::size_t
     const PIndex* src = sc.parts[bb].data();
     std::copy(src, src + sc.used[bb], out.indices.data() + out.offsets[bb * detail::kRowBlock]);
   }
+}
+
+// The list of build_query_list (the same rows, bitwise) written in place, as
+// build_neighbor_list_in_place: len holds the expected row lengths (slots), then the row lengths.
+template <int D>
+int build_query_list_in_place(const CellList<D>& cells, const CCols<D>& tgt, std::size_t n, NeighborList& out,
+                              std::vector<PIndex>& len) {
+  const double r2max = cells.radius() * cells.radius();
+  const auto nb = static_cast<std::int64_t>((n + detail::kRowBlock - 1) / detail::kRowBlock);
+  detail::ScratchLease<D> lease(cells);
+  const Box<D>& box = cells.box();
+  const std::array<double, D> L = detail::box_lengths(box);
+  return detail::fill_in_place(n, out, len, lease.get().scan_totals, [&](auto& put, std::atomic<bool>& overflow) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::int64_t b = 0; b < nb; ++b) {
+      detail::Candidates& cand = detail::thread_candidates();
+      detail::Stencil st;
+      std::int64_t cur = -1;
+      bool over = false;
+      const std::size_t i0 = static_cast<std::size_t>(b) * detail::kRowBlock, i1 = std::min(n, i0 + detail::kRowBlock);
+      for (std::size_t i = i0; i < i1; ++i) {
+        Vec<D> x;
+        std::array<double, D> xi{};
+        for (int a = 0; a < D; ++a) xi[a] = x[a] = box.periodic[a] ? box.wrap(tgt[a][i], a) : tgt[a][i];
+        if (cells.beyond_reach(xi)) {  // an empty row (walls far from the fluid), without a search
+          put(i, nullptr, 0, over);
+          continue;
+        }
+        const std::int64_t cell = cells.cell_of_point(x);
+        if (cell != cur) {
+          detail::make_stencil(cells, cell, st);
+          detail::gather_candidates(cells, st, cand);
+          cur = cell;
+        }
+        PIndex* row = cand.row.data();
+        const std::size_t m = detail::select_dispatch<D, false>(st.image, cand, xi, L, r2max, 0, row);
+        put(i, row, m, over);
+      }
+      if (over) overflow.store(true, std::memory_order_relaxed);
+    }
+  });
 }
 
 namespace detail {

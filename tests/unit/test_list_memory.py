@@ -36,15 +36,20 @@ def test_in_place_list_is_the_staged_build_bitwise():
     sim = _dam_3d(30)  # re-sorted at steps 0 and 25
     _same_as_a_fresh_build(sim)
     s = sim.system
-    # the first build counts its rows first; later ones fit their slots (rows change by a few
-    # entries a step)
-    assert s.list_refills == 1
-    # a row far longer than its slot: the fluid squeezed to a tenth of its spacing
+    # a first build counts its rows first (so does a list of rows re-sorted); later builds fit
+    # their slots (rows change by a few entries a step)
+    before = s.list_refills
+    assert before >= 1
+    sim.max_steps += 5
+    sim.run()  # steps 31-35: no re-sort
+    assert s.list_refills == before
+    _same_as_a_fresh_build(sim)
+    # rows far longer than their slots: the fluid squeezed to a tenth of its spacing
     f = sim.scene.fluid
     for a in "xyz":
         f[a] = f[a].min() + 0.1 * (f[a] - f[a].min())
     s.update_neighbors(False)
-    assert s.list_refills == 2
+    assert s.list_refills > before
     _same_as_a_fresh_build(sim)
 
 

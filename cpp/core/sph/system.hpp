@@ -97,7 +97,8 @@ class System {
     if (has_wall()) build_neighbor_list(wcells_, true, ww);
     return ww;
   }
-  // Passes of the in-place fluid-fluid builds beyond one per build (rows longer than their slots).
+  // Passes of the in-place list builds (fluid-fluid, fluid-wall, wall-fluid) beyond one per build:
+  // a first build counts its rows first; a row longer than its slot makes its list pass again.
   std::int64_t list_refills() const { return refills_; }
 
   // Throws unless the lists were built for the arrays as they are now: a stage on lists built for
@@ -204,7 +205,7 @@ class System {
     walls_built_ = false;
     ff_sigma_ready_ = false;
     row_len_.clear();
-    build_lists(xr, false, ffv_, fwv_);
+    build_lists(xr, false, ffv_, fwv_, false);
   }
   // Number of list builds so far (every update_neighbors without a skin).
   std::int64_t builds() const { return builds_; }
@@ -241,8 +242,9 @@ class System {
       fluid_->permute(fcells_.order().data(), fluid_->size());
       fcells_.build(box_, list_radius(), fluid_->cpositions(), fluid_->size());
     }
+    const bool same_rows = !reorder && !fluid_changed_;
     fluid_changed_ = false;  // every list below is rebuilt from the current particles
-    build_lists(fluid_->cpositions(), fluid_density, ff, fw);
+    build_lists(fluid_->cpositions(), fluid_density, ff, fw, same_rows);
   }
 
   // The lists with a skin pruned to the support at the current positions: ffv_ -> ff_ (with
@@ -476,7 +478,8 @@ class System {
  private:
   // Every list from the fluid cell list (built from positions xs) and the walls; the fluid-fluid
   // and fluid-wall ones into ff and fw.
-  void build_lists(const CCols<D>& xs, bool fluid_density, NeighborList& ff, NeighborList& fw) {
+  // same_rows: the fluid kept its numbering since the last build (no sort, no rows replaced).
+  void build_lists(const CCols<D>& xs, bool fluid_density, NeighborList& ff, NeighborList& fw, bool same_rows) {
     const double rl = list_radius();
     if (fluid_density) {
       ff_sigma_.resize(fluid_->size());
@@ -507,8 +510,12 @@ class System {
         ww_sigma_ready_ = false;
         ww_built_ = false;
       }
-      build_query_list(wcells_, xs, fluid_->size(), fw);
-      build_query_list(fcells_, wall_->cpositions(), wall_->size(), wf_);
+      // in place too, in the slots of the last build's rows when the rows are the same particles
+      // (row_len_ is free once the fluid-fluid list is built)
+      query_slots(fw, fluid_->size(), same_rows);
+      refills_ += build_query_list_in_place(wcells_, xs, fluid_->size(), fw, row_len_) - 1;
+      query_slots(wf_, wall_->size(), true);  // wall rows: the same particles
+      refills_ += build_query_list_in_place(fcells_, wall_->cpositions(), wall_->size(), wf_, row_len_) - 1;
     } else if (fw.offsets.size() != fluid_->size() + 1 || !fw.indices.empty()) {
       // empty rows (kept buffers: no allocation per step); with no entries every offset is 0, so a
       // list already empty for this many rows is left as it is
@@ -523,7 +530,24 @@ class System {
 
   // A row's slot in an in-place build: its last length and a margin (rows change by a few entries
   // a step; a longer one costs another pass).
-  static PIndex row_slot(PIndex last) { return last + last / 16 + 4; }
+  static PIndex row_slot(PIndex last) { return last + last / 32 + 2; }
+  // The same for the fluid-wall and wall-fluid rows, many of which are empty and fill as the fluid
+  // comes near (more margin relative to their length).
+  static PIndex query_slot(PIndex last) { return last + last / 16 + 2; }
+  // row_len_ <- the slots of a query list's next build: from its rows when they are the same
+  // particles' (same), else none (a counting pass).
+  void query_slots(const NeighborList& nl, std::size_t n, bool same) {
+    if (!same || nl.offsets.size() != n + 1) {
+      row_len_.clear();
+      return;
+    }
+    row_len_.resize(n);
+    const Offset* off = nl.offsets.data();
+    PIndex* len = row_len_.data();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
+      len[i] = query_slot(static_cast<PIndex>(off[i + 1] - off[i]));
+  }
 
   // The walls' list among themselves (built if it is not), with the walls' own kernel sums
   // sum_w' W_ww' (ww_sigma_) found over it. K is the system's kernel (the stages are called with it).
