@@ -4,7 +4,7 @@ being killed by the kernel part-way.
 
 Per particle (docs/schemes.md, "Memory"): every property the scheme allocates (8 bytes each), its
 neighbour lists (the full fluid-fluid list holds every neighbour once per row as a 4-byte index;
-it is built in place, in slots of the last build's row length plus 1/16 and 4 entries, and
+it is built in place, in slots of the last build's row length plus 1/32 and two entries, and
 keeps each row's length, 4 bytes, beside its 8-byte row offset; walls keep no list among
 themselves), the cell list (order, cell key and the sorted coordinates), the stages'
 per-particle work arrays and the set-up's temporaries (the one calibrated term). The neighbour
@@ -76,9 +76,9 @@ def bytes_per_particle(scheme: Any, dim: int, skin: float = 0.0) -> float:
 
 
 def _in_place_list(entries: float) -> float:
-    """Bytes per row of a list built in place: 4-byte entries in slots of 17/16 of the row and
-    4 entries more, the 8-byte row offset and the 4-byte row length."""
-    return 4.0 * (entries * 17.0 / 16.0 + 4.0) + 8.0 + 4.0
+    """Bytes per row of a list built in place: 4-byte entries in slots of 33/32 of the row and
+    two entries more, the 8-byte row offset and the 4-byte row length."""
+    return 4.0 * (entries * 33.0 / 32.0 + 2.0) + 8.0 + 4.0
 
 
 def lattice_bytes(dim: int) -> float:
