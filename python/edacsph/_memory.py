@@ -28,9 +28,11 @@ HEADROOM = 1.25
 _BASE_PROPS = 7  # x, y [, z], u, v [, w], m, rho, p of a 2D scene: 2 dim + 3
 _WORK_ARRAYS = 4  # per-particle work arrays of the rate stages (System::work)
 # float64 temporaries per particle while a scene is set up and checked (a case's exact solution,
-# the set-up checks' masks and copies) and the neighbour build's scratch: the one calibrated
-# term, fitted to the peak resident memory of Taylor-Green runs (benchmarks/memory_estimate.py)
-_SETUP_ARRAYS = 18
+# the set-up checks' masks and copies): the one calibrated term, set so that the estimate stays
+# above the peak resident memory of Taylor-Green and 3D dam-break runs
+# (benchmarks/memory_estimate.py; the lists are built in place, so the peak is the run's own
+# arrays)
+_SETUP_ARRAYS = 4
 
 _budget: contextvars.ContextVar[dict | None] = contextvars.ContextVar(
     "edacsph_memory", default=None
