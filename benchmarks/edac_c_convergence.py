@@ -1,7 +1,7 @@
 """Where edac-c's Taylor-Green error comes from: its convergence under variants, signed errors
 and a per-step budget of the vortex amplitude.
 
-Taylor-Green (Re = 100) from the lattice, one start per row (the flow amplifies round-off: the
+Taylor-Green (Re = 100, or ``--re``) from the lattice, one start per row (the flow amplifies round-off: the
 same run stopped at other times differs by about 0.1-0.2 % in L1 at nx = 50, so only larger
 differences separate variants). For every variant and nx, at each output time: L1 of |u|, the
 decay error of max |u| and the kinetic-energy error (the case's ``errors``), and the signed
@@ -21,6 +21,7 @@ exact amplitude changing at -100 %.
 
     python benchmarks/edac_c_convergence.py --nx 25 50 --variants default c0x2 dt/2 --record
     python benchmarks/edac_c_convergence.py --nx 25 50 100 --variants --budget --record
+    python benchmarks/edac_c_convergence.py --nx 50 100 --re 1000 --times 2 5 --record
 """
 
 from __future__ import annotations
@@ -82,19 +83,21 @@ def _migration(scene: Any, nx: int) -> float:
     return float(np.sum(dn * q) / np.sum(q * q))
 
 
-def convergence_rows(nx: int, variant: str, times: list[float]) -> list[dict[str, Any]]:
-    """One run of ``variant`` at ``nx``, a row at each output time."""
+def convergence_rows(
+    nx: int, variant: str, times: list[float], re: float = 100.0
+) -> list[dict[str, Any]]:
+    """One run of ``variant`` at ``nx`` and Reynolds number ``re``, a row at each output time."""
     opts, dtf = VARIANTS[variant]
-    scene = TG.make(nx=nx)
+    scene = TG.make(nx=nx, re=re)
     scheme = schemes.get("edac-c", **opts)
     dt = None
     if dtf != 1.0:
-        dt = dtf * Simulation(TG.make(nx=nx), schemes.get("edac-c", **opts), tf=0.0).dt
+        dt = dtf * Simulation(TG.make(nx=nx, re=re), schemes.get("edac-c", **opts), tf=0.0).dt
     sim = Simulation(scene, scheme, tf=times[0], dt=dt, quiet=True)
     rows: list[dict[str, Any]] = []
     c0 = time.process_time()
     for t in times:
-        row: dict[str, Any] = dict(kind="run", variant=variant, nx=nx, t=t, dt=sim.dt)
+        row: dict[str, Any] = dict(kind="run", variant=variant, re=re, nx=nx, t=t, dt=sim.dt)
         sim.tf = t
         try:
             sim.run()
@@ -173,6 +176,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--nx", type=int, nargs="+", default=[25, 50])
     ap.add_argument("--variants", nargs="*", default=["default"], choices=list(VARIANTS))
     ap.add_argument("--times", type=float, nargs="+", default=[0.25, 1.0, 2.0])
+    ap.add_argument("--re", type=float, default=100.0, help="Reynolds number U L/nu")
     ap.add_argument("--budget", action="store_true", help="add the amplitude budget per nx")
     ap.add_argument("--budget-t0", type=float, default=0.5)
     ap.add_argument("--budget-steps", type=int, default=300)
@@ -183,7 +187,7 @@ def main(argv: list[str] | None = None) -> None:
     rows: list[dict[str, Any]] = []
     for nx in args.nx:
         for v in args.variants:
-            rows += convergence_rows(nx, v, args.times)
+            rows += convergence_rows(nx, v, args.times, args.re)
         if args.budget:
             rows.append(budget_row(nx, args.budget_t0, args.budget_steps))
     rec.update(conditions="1 thread (OMP_NUM_THREADS), shared machine", table=rows)

@@ -145,7 +145,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
     ),
     "edac_c_convergence": (
         "Where edac-c's Taylor-Green error comes from (`edac_c_convergence.py`)",
-        "Taylor-Green Re = 100 from the lattice, one start per row (runs differ by about 0.1-0.2 % "
+        "Taylor-Green from the lattice (Re = 100 where no Re is given), one start per row (runs differ by about 0.1-0.2 % "
         "in L1 at nx = 50 with the output times alone). run rows: L1 of |u|, decay of max |u|, "
         "kinetic-energy error (and signed), amplitude along the exact mode less 1 (+ : too little "
         "decay), particle migration along the pressure-mode shape. budget rows: rate of the "
@@ -153,6 +153,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         [
             ("kind", "kind"),
             ("variant", "variant"),
+            ("re", "Re"),
             ("nx", "nx"),
             ("t", "t"),
             ("l1", "L1 |u|"),
