@@ -275,8 +275,9 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
                        const Dest<D>& d, const RowContext<D>& ctx) {
     if constexpr (kForceForm) {
       const auto fst = std::apply([&](const auto&... t) { return std::make_tuple(begin_term(t, d, ctx)...); }, ft);
+      // d and fst by value: see the rows' loops below
       row_simd(box, rw, xi, xw,
-               [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
+               [&, d, fst](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
                    EDACSPH_INLINE { force_entry(O, ft, d, fst, F, t, j, x0, x1, x2, r2, r); });
     } else {
       (void)ft, (void)O, (void)F, (void)rw, (void)xi, (void)d, (void)ctx;
@@ -316,15 +317,23 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
         const RowContext<D> ctx{sf, sw, rf, rw, F[L::n - 1]};
         const auto st = std::apply([&](const auto&... t) { return std::make_tuple(begin_term(t, d, ctx)...); }, terms);
 
+        // Every row loop takes d and st (and force_row its fst) by value. Captured by reference,
+        // they are locals whose address escapes as soon as one of the row loops below is not
+        // inlined (the compiler's choice, which changes with the length of the term list); the
+        // loop's stores to F may then alias them, GCC reloads their fields on every iteration
+        // (partial redundancy elimination puts the loads in the loop's latch), and a non-empty
+        // latch is a loop it does not if-convert, hence does not vectorise: the rows run scalar.
+        // A copy in the closure is a local of its own, whose address never escapes where the
+        // loop is inlined, so its fields are read once before the loop.
         LaneSums<L::n> sums;
         row_simd(
             box, rf, xi, xf,
-            [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
+            [&, d, st](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
                 EDACSPH_INLINE { entry(std::true_type{}, std::false_type{}, sf, d, st, F, t, j, x0, x1, x2, r2, r); });
         sums.add(F, rf, static_cast<std::int64_t>(i));  // no self term in any rate
         if (walls) {
           row_simd(box, rw, xi, xw,
-                   [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
+                   [&, d, st](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
                        EDACSPH_INLINE {
                          entry(std::false_type{}, std::false_type{}, sw, d, st, F, t, j, x0, x1, x2, r2, r);
                        });
@@ -335,10 +344,10 @@ void run_terms(System<D>& sys, const K& kern, const RateSetup<D>& setup, const s
                   F, rw, i, sf.m[i],
                   [&] {
                     row_simd(box, rw, xi, xw,
-                             [&](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2, double r)
-                                 EDACSPH_INLINE {
-                                   entry(std::false_type{}, std::true_type{}, sw, d, st, F, t, j, x0, x1, x2, r2, r);
-                                 });
+                             [&, d, st](std::size_t t, std::size_t j, double x0, double x1, double x2, double r2,
+                                        double r) EDACSPH_INLINE {
+                               entry(std::false_type{}, std::true_type{}, sw, d, st, F, t, j, x0, x1, x2, r2, r);
+                             });
                   },
                   [&] { force_row(fterms, std::integral_constant<unsigned, FT::wall_outputs>{}, F, rw, xi, d, ctx); },
                   [&] { force_row(vterms, std::integral_constant<unsigned, VT::wall_outputs>{}, F, rw, xi, d, ctx); });
