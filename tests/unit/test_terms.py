@@ -716,3 +716,32 @@ def test_wall_normals_against_numpy(case):
         bottom &= (w.x > w.x.min() + 9 * dx) & (w.x < w.x.max() - 9 * dx)
     assert bottom.sum() > 3
     assert np.allclose(got[bottom], [0.0, -1.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("form", ["journal", "seed"])
+@pytest.mark.parametrize("av_alpha", [0.0, 0.1])
+def test_impact_terms_leave_fluid_rows_to_the_bit(form, av_alpha):
+    """The impact terms replace the pressure gradient and the divergence in the term list, and
+    act on wall pairs only: a particle without wall neighbours gets bitwise the same rates with
+    them as without, with and without artificial viscosity (whose longer lists a row loop the
+    compiler leaves scalar would round otherwise). On the dam break a few steps in."""
+    opts = dict(form=form, hdx=1.3, av_alpha=av_alpha, wall_impedance=1.0, wall_mirror=1.0)
+    sc = edacsph.cases.get("dam_break").make(nx=10)
+    sim = edacsph.Simulation(sc, "edac", tf=1.0, max_steps=10, **opts)
+    sim.run()
+    f, s = sc.fluid, sim.system
+    on = sim.scheme.rate_params()
+    off = sim.scheme.rate_params()
+    off.wall_impedance, off.wall_mirror = 0.0, 0.0
+    cols = ("au", "av", "ap")
+    s.edac_rates(off)
+    ref = {c: f[c].copy() for c in cols}
+    s.edac_rates(on)
+    i_wall, _ = rows(*s.neighbor_lists()["fluid-wall"])
+    fluid_only = np.ones(len(f), dtype=bool)
+    fluid_only[i_wall] = False
+    assert 20 <= fluid_only.sum() < len(f)
+    for c in cols:
+        assert np.array_equal(f[c][fluid_only], ref[c][fluid_only]), c
+    # and the terms do act at the walls
+    assert not np.array_equal(f["au"][~fluid_only], ref["au"][~fluid_only])
