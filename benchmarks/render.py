@@ -357,6 +357,28 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("max_Mps", "max"),
         ],
     ),
+    "impact_speed": (
+        "Cost of the impact wall terms in the EDAC rates (`impact_speed.py`)",
+        "Seconds per `edac_rates` call with the impact wall terms (wall_impedance = wall_mirror = "
+        "1) off and on, with and without artificial viscosity (alpha 0.1), on one state of the "
+        "dam break (h = 1.3 dx) and of Taylor-Green (no walls: fluid rows only); the four "
+        "variants interleaved in one process, the ratio on/off as the median (range) over the "
+        "rounds; the same for the viscosity on/off.",
+        [
+            ("build", "build"),
+            ("stage", "stage"),
+            ("case", "case"),
+            ("form", "form"),
+            ("particles", "particles"),
+            ("term", "term on/off"),
+            ("other", "with"),
+            ("off_us", "off us"),
+            ("on_us", "on us"),
+            ("ratio", "on/off"),
+            ("ratio_min", "min"),
+            ("ratio_max", "max"),
+        ],
+    ),
     "guard_cost": (
         "Cost of the blow-up guard (`guard_cost.py`)",
         "The bounds check run after every step (its scan and kinetic-energy sum) against a step.",

@@ -242,3 +242,24 @@ def test_edac_c_convergence_writes_its_record(tmp_path: Path) -> None:
     parts = b["viscous"] + b["pressure"] + b["kinematic"] + b["shift"]
     assert parts == pytest.approx(b["total"], rel=1e-6, abs=1e-6)
     assert -150.0 < b["viscous"] < -50.0  # the exact mode decays at -100 % of |b|
+
+
+def test_impact_speed_writes_its_record(tmp_path: Path) -> None:
+    """One short round per form: four rows (impact and viscosity, each with the other off and
+    on) per case and form, with the columns render.py shows."""
+    out = tmp_path / "impact.json"
+    res = run(
+        "impact_speed.py",
+        "--nx", "8", "--rounds", "1", "--calls", "1", "--warm", "2", "--steps", "2",
+        "--label", "test", "--json", str(out),
+        cwd=tmp_path,
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    rec = json.loads(out.read_text())
+    assert rec["benchmark"] == "impact_speed"
+    rows = rec["table"]
+    assert len(rows) == 2 * (2 + 1) * 4  # forms x (two cases' rates + the dam break's steps)
+    assert {r["term"] for r in rows} == {"impact", "viscosity"}
+    for r in rows:
+        assert r["build"] == "test" and r["off_us"] > 0 and r["on_us"] > 0
+        assert r["ratio"] == pytest.approx(r["on_us"] / r["off_us"])
