@@ -363,7 +363,8 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "1) off and on, with and without artificial viscosity (alpha 0.1), on one state of the "
         "dam break (h = 1.3 dx) and of Taylor-Green (no walls: fluid rows only); the four "
         "variants interleaved in one process, the ratio on/off as the median (range) over the "
-        "rounds; the same for the viscosity on/off.",
+        "rounds; the same for the viscosity on/off. Stage `step`: whole steps of four simulations "
+        "of the dam break, alternated by blocks. `build`: the build timed, each in its own run.",
         [
             ("build", "build"),
             ("stage", "stage"),
