@@ -43,8 +43,8 @@ EDACSPH_INLINE double approach_speed(const Q& q) {
 // Term: the number-density pressure gradient (IpaPressure, equations/momentum.hpp) with the wall
 // source's pressure raised by the acoustic wall pressure, p*_iw = p_w + acoustic_wall_pressure:
 //   du_i/dt += -(V_i^2 + V_w^2)/m_i (rho_w p_i + rho_i p*_iw)/(rho_i + rho_w) grad_i W_iw.
-// One term rather than IpaPressure and a second wall term: the list keeps its length (a longer
-// one is no longer vectorised as well). wall_pushes_only as for IpaPressure.
+// One term rather than IpaPressure and a second wall term, so the pair's pressure factors are
+// formed once. wall_pushes_only as for IpaPressure.
 struct IpaPressureImpact {
   static constexpr unsigned kOutputs = out::kGradW, kFactors = factor::kV2 | factor::kWallNormal;
   static constexpr bool kWallSources = true;
