@@ -128,9 +128,9 @@ def convergence_rows(
     return rows
 
 
-def budget_row(nx: int, t0: float, steps: int) -> dict[str, Any]:
+def budget_row(nx: int, t0: float, steps: int, re: float = 100.0) -> dict[str, Any]:
     """The vortex amplitude's rate over ``steps`` steps from ``t0``, split by its sources."""
-    scene = TG.make(nx=nx)
+    scene = TG.make(nx=nx, re=re)
     sim = Simulation(scene, "edac-c", tf=t0, quiet=True)
     sim.run()
     f, nu = scene.fluid, scene.params["nu"]
@@ -164,7 +164,9 @@ def budget_row(nx: int, t0: float, steps: int) -> dict[str, Any]:
         acc["total"] += (A2 - A) / A
         t += dt
     T = steps * dt
-    row: dict[str, Any] = dict(kind="budget", variant="default", nx=nx, t=t0, t_end=t, steps=steps)
+    row: dict[str, Any] = dict(
+        kind="budget", variant="default", re=re, nx=nx, t=t0, t_end=t, steps=steps
+    )
     row.update({k: 100.0 * v / T / abs(b) for k, v in acc.items()})
     row["total_less_exact"] = 100.0 * (acc["total"] / T - b) / abs(b)
     print(json.dumps(record.strict(row)), flush=True)
@@ -189,7 +191,7 @@ def main(argv: list[str] | None = None) -> None:
         for v in args.variants:
             rows += convergence_rows(nx, v, args.times, args.re)
         if args.budget:
-            rows.append(budget_row(nx, args.budget_t0, args.budget_steps))
+            rows.append(budget_row(nx, args.budget_t0, args.budget_steps, args.re))
     rec.update(conditions="1 thread (OMP_NUM_THREADS), shared machine", table=rows)
     if args.record or args.json:
         print(f"wrote {record.write(rec, args.json)}")

@@ -244,6 +244,22 @@ def test_edac_c_convergence_writes_its_record(tmp_path: Path) -> None:
     assert -150.0 < b["viscous"] < -50.0  # the exact mode decays at -100 % of |b|
 
 
+def test_edac_c_convergence_runs_at_another_reynolds_number(tmp_path: Path) -> None:
+    """``--re`` sets the Reynolds number of the runs and of the budget alike."""
+    out = tmp_path / "conv.json"
+    res = run(
+        "edac_c_convergence.py",
+        "--nx", "8", "--times", "0.02", "--re", "1000",
+        "--budget", "--budget-t0", "0.01", "--budget-steps", "3", "--json", str(out),
+        cwd=tmp_path,
+    )  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    rows = json.loads(out.read_text())["table"]
+    assert [(r["kind"], r["re"]) for r in rows] == [("run", 1000.0), ("budget", 1000.0)]
+    assert rows[0]["status"] == "ok" and 0.0 < rows[0]["l1"] < 0.1
+    assert -150.0 < rows[1]["viscous"] < -50.0  # against the decay rate at Re = 1000
+
+
 def test_impact_speed_writes_its_record(tmp_path: Path) -> None:
     """One short round per form: four rows (impact and viscosity, each with the other off and
     on) per case and form, with the columns render.py shows."""
