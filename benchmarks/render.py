@@ -177,6 +177,23 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("cpu_s", "CPU s"),
         ],
     ),
+    "wall_ghost": (
+        "edac-c's walls: Adami's ghost velocity and the linear one (`wall_ghost.py`)",
+        "The channels (4 wall layers, 1 thread) against their series solutions at tf: largest and "
+        "RMS |u - u_exact| / U over the fluid, the largest |v| / U, and the order of the largest "
+        "error over the next coarser nx.",
+        [
+            ("case", "case"),
+            ("ghost_velocity", "ghost velocity"),
+            ("nx", "nx"),
+            ("tf", "t"),
+            ("linf", "max error"),
+            ("order", "order"),
+            ("l2", "RMS error"),
+            ("vmax", "max |v|"),
+            ("cpu_s", "CPU s"),
+        ],
+    ),
     "preprint_nu": (
         "EDAC's pressure diffusivity: alpha h c0/8 or the preprint's nu (`preprint_nu.py`)",
         "Taylor-Green Re = 100 to a short time (plain EDAC breaks down later): mean over starts "

@@ -79,11 +79,16 @@ void export_system(py::module_& m, const char* name) {
           "sigma = sum W for the fluid (rho = m sigma with set_rho) and, with wall_sigma, the walls.")
       .def(
           "wall_bc",
-          [](S& s, const std::vector<double>& g, bool clamp) {
+          [](S& s, const std::vector<double>& g, bool clamp, double d_floor) {
             const Vec<D> gv = to_vec<D>(g, "g");
-            with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { s.wall_bc(k, gv, clamp); });
+            with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { s.wall_bc(k, gv, clamp, d_floor); });
           },
-          py::arg("g"), py::arg("clamp_p"), release())
+          py::arg("g"), py::arg("clamp_p"), py::arg("d_floor") = 0.0, release(),
+          "Adami wall pressure p and ghost velocity ug, vg[, wg]; d_floor > 0: the linear ghost "
+          "velocity from the offsets dwx, dwy[, dwz], the fluid's mean at least d_floor from the surface.")
+      .def("wall_surface_offsets", &S::wall_surface_offsets, py::arg("half_dx"), release(),
+           "The wall columns dwx, dwy[, dwz]: each wall particle less its foot on the surface, half_dx "
+           "short of the nearest fluid particle (call on the start lattice; 0 where no fluid is near).")
       .def(
           "wall_normals", [](S& s) { with_kernel<D>(s.kernel(), s.h(), [&](const auto& k) { s.wall_normals(k); }); },
           release(),

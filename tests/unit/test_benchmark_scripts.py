@@ -160,6 +160,7 @@ def test_pysph_states_at_names_the_missing_outputs(tmp_path: Path) -> None:
         "rate_bits.py",
         "snapshot_size.py",
         "stability_map.py",
+        "wall_ghost.py",
     ],
 )
 def test_other_scripts_parse_their_command_line(script: str, tmp_path: Path) -> None:

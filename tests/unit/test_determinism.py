@@ -19,6 +19,7 @@ RUNS = [
     ("dam_break", "edac", dict(nx=8), dict(hdx=1.3, clamp_wall_pressure=True)),
     ("taylor_green", "edac-c", dict(nx=16, perturb=0.1), {}),
     ("poiseuille", "edac-c", dict(nx=10, layers=4), {}),
+    ("couette", "edac-c", dict(nx=10, layers=4), dict(ghost_velocity="linear")),
 ]
 
 

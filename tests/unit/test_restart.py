@@ -25,6 +25,7 @@ SETUPS = [
     ("taylor_green", "tvf", dict(nx=12), dict(pb_factor=0.5)),
     ("taylor_green", "edac-c", dict(nx=12), {}),
     ("couette", "edac-c", dict(nx=8, layers=4), {}),
+    ("couette", "edac-c", dict(nx=8, layers=4), dict(ghost_velocity="linear")),
 ]
 
 

@@ -24,6 +24,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,7 @@ struct Names {
   static constexpr std::array<const char*, 3> transport{"auhat", "avhat", "awhat"};  // its acceleration
   static constexpr std::array<const char*, 3> xsph{"u_xsph", "v_xsph", "w_xsph"};    // XSPH correction
   static constexpr std::array<const char*, 3> normal{"nx", "ny", "nz"};              // wall normal (into the wall)
+  static constexpr std::array<const char*, 3> offset{"dwx", "dwy", "dwz"};  // wall particle less its surface foot
 };
 
 template <int D>
@@ -116,6 +118,14 @@ class System {
                        std::to_string(built_nw_) + " wall particles, the arrays now hold " +
                        std::to_string(fluid_->size()) + " and " + std::to_string(nw) +
                        (fluid_changed_ ? " (fluid rows replaced)" : "") + ": call update_neighbors first");
+  }
+
+  // Throws unless the walls have the offset columns of the linear ghost velocity.
+  void require_offsets(const char* stage) const {
+    for (int a = 0; a < D; ++a)
+      if (!wall_->has(Names<D>::offset[a]))
+        throw InputError(std::string(stage) + ": the wall has no property '" + Names<D>::offset[a] +
+                         "' (the linear ghost velocity needs dwx, dwy" + (D == 3 ? ", dwz" : "") + ")");
   }
 
   // Wrap fluid positions into the box on periodic axes.
@@ -446,18 +456,23 @@ class System {
   }
 
   // Adami 2012 wall pressure and ghost velocity (equations/wall_adami.hpp); clamp_p keeps p_w >= 0
-  // (free surfaces: a negative wall pressure would glue fluid to the wall).
+  // (free surfaces: a negative wall pressure would glue fluid to the wall). d_floor > 0: the
+  // linear ghost velocity instead of Adami's, from the wall columns dwx, dwy[, dwz]
+  // (wall_surface_offsets), with d_floor the least distance of the fluid's mean from the surface.
   template <class K>
-  void wall_bc(const K& kern, const Vec<D>& g, bool clamp_p) {
+  void wall_bc(const K& kern, const Vec<D>& g, bool clamp_p, double d_floor = 0.0) {
     if (!has_wall()) return;
     check_lists();
     auto& f = *fluid_;
     auto& w = *wall_;
+    const bool linear = d_floor > 0.0;
+    if (linear) require_offsets("wall_bc");
     const auto xf = f.cpositions();
     const auto xw = w.cpositions();
     const auto uf = cols<D>(f, PA::velocity_names);
     const auto uw = cols<D>(w, PA::velocity_names);
     const auto ug = mcols<D>(w, Names<D>::ghost);
+    const auto off = linear ? cols<D>(w, Names<D>::offset) : uw;
     const double* pf = f.data("p");
     const double* rhof = f.data("rho");
     double* pw = w.data("p");
@@ -471,7 +486,38 @@ class System {
       double p = eq::adami_pressure(s, g);
       if (clamp_p && p < 0.0) p = 0.0;
       pw[k] = p;
-      store<D>(ug, k, eq::adami_ghost_velocity(s, load<D>(uw, k)));
+      const Vec<D> uk = load<D>(uw, k);
+      store<D>(ug, k,
+               linear ? eq::linear_ghost_velocity(s, uk, load<D>(off, k), d_floor) : eq::adami_ghost_velocity(s, uk));
+    });
+  }
+
+  // The wall columns dwx, dwy[, dwz] (the offset d_w n_w of the linear ghost velocity) from the
+  // present fluid, which must sit on the lattice that the walls continue (a scene's start): the
+  // surface lies half a spacing (half_dx) short of the nearest fluid particle, along the line to
+  // it, so offset = (x_w - x_f) (1 - half_dx / r_wf). Walls with no fluid particle within the
+  // list radius, or one nearer than half_dx, get 0 (Adami's mirror). Found once per scene: the
+  // scheme keeps the columns through restarts.
+  void wall_surface_offsets(double half_dx) {
+    if (!has_wall()) return;
+    check_lists();
+    if (!(half_dx > 0.0)) throw InputError("wall_surface_offsets: half_dx must be > 0, got " + std::to_string(half_dx));
+    require_offsets("wall_surface_offsets");
+    auto& w = *wall_;
+    const auto xf = fluid_->cpositions();
+    const auto xw = w.cpositions();
+    const auto off = mcols<D>(w, Names<D>::offset);
+    for_each_particle(w.size(), [&](std::size_t k) {
+      double best = std::numeric_limits<double>::infinity();
+      Vec<D> e = Vec<D>::Zero();
+      for_each_pair(box_, wf_, k, load<D>(xw, k), xf, [&](const Pair<D>& q) {
+        if (q.r < best) {  // the first of equal distances, in list order: deterministic
+          best = q.r;
+          e = q.xij;
+        }
+      });
+      const bool found = std::isfinite(best) && best > half_dx;
+      store<D>(off, k, found ? Vec<D>(e * (1.0 - half_dx / best)) : Vec<D>::Zero());
     });
   }
 
