@@ -184,6 +184,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "error over the next coarser nx.",
         [
             ("case", "case"),
+            ("scheme", "scheme"),
             ("ghost_velocity", "ghost velocity"),
             ("nx", "nx"),
             ("tf", "t"),
@@ -192,6 +193,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("l2", "RMS error"),
             ("vmax", "max |v|"),
             ("cpu_s", "CPU s"),
+            ("wall_s", "wall s"),
         ],
     ),
     "preprint_nu": (
