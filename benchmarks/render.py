@@ -273,6 +273,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("nx", "nx"),
             ("tf", "t"),
             ("scheme", "scheme"),
+            ("options", "options"),
             ("u_max", "u max"),
             ("u_rms", "u RMS"),
             ("v_max", "v max"),

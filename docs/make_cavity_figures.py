@@ -17,8 +17,16 @@ import argparse
 import sys
 from pathlib import Path
 
+from edacsph import schemes
 from edacsph.analysis.cavity import average_profiles, ghia_errors, plot_centrelines
 from edacsph.io.hdf5 import list_snapshots, read_snapshot, snapshot_params
+
+
+def non_default_options(snap: dict) -> str:
+    """The run's scheme options that differ from the scheme's defaults, as k=v, ... ("" if none)."""
+    defaults = schemes.get(snap["scheme"]).options()
+    given = snap.get("scheme_options", {})
+    return ", ".join(f"{k}={v}" for k, v in given.items() if k in defaults and defaults[k] != v)
 
 
 def main() -> None:
@@ -50,6 +58,8 @@ def main() -> None:
             f"{times[0]:.1f} ... {times[-1]:.1f} |"
         )
         rows.append(dict(re=re, nx=nx, tf=round(float(snap["t"]), 6), scheme=snap["scheme"]))
+        if changed := non_default_options(snap):
+            rows[-1]["options"] = changed
         rows[-1].update({k: round(err[k], 4) for k in ("u_max", "u_rms", "v_max", "v_rms")})
         rows[-1].update(max=round(err["max"], 4), rms=round(err["rms"], 4))
         rows[-1]["spread"] = round(prof["spread"], 3)
