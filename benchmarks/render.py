@@ -178,7 +178,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         ],
     ),
     "wall_ghost": (
-        "edac-c's walls: Adami's ghost velocity and the linear one (`wall_ghost.py`)",
+        "Walls: Adami's ghost velocity and the linear one (`wall_ghost.py`)",
         "The channels (4 wall layers, 1 thread) against their series solutions at tf: largest and "
         "RMS |u - u_exact| / U over the fluid, the largest |v| / U, and the order of the largest "
         "error over the next coarser nx.",

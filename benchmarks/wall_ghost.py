@@ -1,8 +1,8 @@
-"""edac-c's walls with Adami's ghost velocity and with the linear one (``ghost_velocity``) on the
-channels against their series solutions: max |u - u_exact| / U at tf (steady by t = 100) per nx,
+"""The walls with Adami's ghost velocity and with the linear one (``ghost_velocity``) on the
+channels against their series solutions, per scheme: max |u - u_exact| / U at tf (steady by t = 100) per nx,
 the observed order over each doubling, and the RMS error and the largest |v| beside it.
 
-    python benchmarks/wall_ghost.py --cases couette poiseuille --nx 10 20 40 --tf 100 --record
+    python benchmarks/wall_ghost.py --schemes edac-c edac-tv --nx 10 20 40 --tf 100 --record
 """
 
 from __future__ import annotations
@@ -21,16 +21,16 @@ from edacsph import cases
 GHOSTS = ("adami", "linear")
 
 
-def run(case: str, nx: int, tf: float, ghost: str) -> dict[str, Any]:
+def run(case: str, scheme: str, nx: int, tf: float, ghost: str) -> dict[str, Any]:
     C = cases.get(case)
     scene = C.make(nx=nx, layers=4)
-    sim = edacsph.Simulation(scene, "edac-c", tf=tf, ghost_velocity=ghost)
+    sim = edacsph.Simulation(scene, scheme, tf=tf, ghost_velocity=ghost)
     t0, c0 = time.perf_counter(), time.process_time()
     sim.run()
     e = C.errors(scene, sim.t)
     return dict(
         case=case,
-        scheme="edac-c",
+        scheme=scheme,
         ghost_velocity=ghost,
         nx=nx,
         tf=tf,
@@ -43,10 +43,10 @@ def run(case: str, nx: int, tf: float, ghost: str) -> dict[str, Any]:
 
 
 def with_orders(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Each row's order over the next coarser nx of the same case and ghost velocity."""
-    last: dict[tuple[str, str], dict[str, Any]] = {}
+    """Each row's order over the next coarser nx of the same case, scheme and ghost velocity."""
+    last: dict[tuple[str, str, str], dict[str, Any]] = {}
     for r in rows:
-        key = (r["case"], r["ghost_velocity"])
+        key = (r["case"], r["scheme"], r["ghost_velocity"])
         prev = last.get(key)
         if prev is not None and r["linf"] > 0 and prev["linf"] > 0:
             r["order"] = math.log(prev["linf"] / r["linf"]) / math.log(r["nx"] / prev["nx"])
@@ -57,6 +57,7 @@ def with_orders(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", nargs="+", default=["couette", "poiseuille"])
+    ap.add_argument("--schemes", nargs="+", default=["edac-c"], help="schemes with ghost_velocity")
     ap.add_argument("--nx", type=int, nargs="+", default=[10, 20, 40])
     ap.add_argument("--tf", type=float, default=100.0)
     ap.add_argument("--ghosts", nargs="+", choices=GHOSTS, default=list(GHOSTS))
@@ -65,9 +66,10 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     rows = []
     for case in args.cases:
-        for ghost in args.ghosts:
-            for nx in sorted(args.nx):
-                rows.append(run(case, nx, args.tf, ghost))
+        for scheme in args.schemes:
+            for ghost in args.ghosts:
+                for nx in sorted(args.nx):
+                    rows.append(run(case, scheme, nx, args.tf, ghost))
                 print(json.dumps(rows[-1]), flush=True)
     rec = record.header("wall_ghost", __file__, argv)
     rec.update(conditions="1 thread (OMP_NUM_THREADS), shared machine", table=with_orders(rows))

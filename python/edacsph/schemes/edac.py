@@ -20,6 +20,8 @@ the default) or, as the preprint prints its eq. 4, the fluid's kinematic viscosi
 
 The diffusion coefficient alpha is the option ``edac_alpha`` (old spelling ``alpha``, still
 accepted), so that it is not mistaken for the artificial viscosity's alpha (``av_alpha``).
+The walls' no-slip ghost velocity is Adami's or, with ``ghost_velocity="linear"``, the one that
+continues a linear profile through the wall (:mod:`edacsph.schemes.walls`).
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from typing import Any
 from .. import _core
 from .base import C0, C0_FACTOR, ETA, HDX, KERNEL, Scheme
 from .options import Option
+from .walls import GHOST_VELOCITY, GhostVelocity
 
 FORMS = ("journal", "preprint")
 
@@ -94,7 +97,7 @@ ALLOW_FREE_SURFACE = Option(
 )
 
 
-class EDAC(Scheme):
+class EDAC(GhostVelocity, Scheme):
     name = "edac"
     open_boundaries = True
     restart_fluid = ("ap",)
@@ -112,6 +115,7 @@ class EDAC(Scheme):
         DIFFUSIVITY,
         IMPEDANCE,
         MIRROR,
+        GHOST_VELOCITY,
     )
 
     def __init__(
@@ -129,8 +133,10 @@ class EDAC(Scheme):
         pressure_diffusivity: str = "alpha",
         wall_impedance: float = 0.0,
         wall_mirror: float = 0.0,
+        ghost_velocity: str = "adami",
     ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
+        self.ghost_velocity = str(ghost_velocity)
         self.form = form
         self.diffusivity = pressure_diffusivity
         # journal form: rho = m sigma is a weight recomputed every evaluation (EDAC holds density
@@ -166,6 +172,7 @@ class EDAC(Scheme):
             props["sigma"] = 0.0
         if self.impact_walls:
             props.update({k: 0.0 for k in ("nx", "ny", "nz")[:dim]})
+        props.update(self.ghost_wall_properties(dim))
         return props
 
     def configure(self, scene: Any) -> dict[str, Any]:
@@ -182,6 +189,7 @@ class EDAC(Scheme):
         )
         if self.impact_walls:  # absent otherwise: files of runs without them stay as they were
             p.update(wall_impedance=self.wall_impedance, wall_mirror=self.wall_mirror)
+        self.bind_walls(scene)
         return p
 
     def rate_params(self) -> Any:
@@ -201,10 +209,9 @@ class EDAC(Scheme):
         )
 
     def evaluate(self, system: Any, t: float) -> None:
-        p = self.p
         if self.form == "journal":
             system.number_density(set_rho=True)
-        system.wall_bc(p["g"], self.clamp)
+        self.wall_state(system, self.clamp)
         system.edac_rates(self.rate_params())
         if self.after_rates is not None:
             self.after_rates(system)
@@ -232,7 +239,18 @@ class EDACTV(EDAC):
 
     name = "edac-tv"
     restart_fluid = ("ap", "a@hat*")
-    OPTIONS = (PB_FACTOR, EDAC_ALPHA, KERNEL, HDX, C0, C0_FACTOR, ETA, ALLOW_FREE_SURFACE, CTVF)
+    OPTIONS = (
+        PB_FACTOR,
+        EDAC_ALPHA,
+        KERNEL,
+        HDX,
+        C0,
+        C0_FACTOR,
+        ETA,
+        ALLOW_FREE_SURFACE,
+        CTVF,
+        GHOST_VELOCITY,
+    )
 
     def __init__(
         self,
@@ -245,6 +263,7 @@ class EDACTV(EDAC):
         eta: float = 0.01,
         allow_free_surface: bool = False,
         ctvf: bool = False,
+        ghost_velocity: str = "adami",
     ) -> None:
         super().__init__(
             form="journal",
@@ -254,6 +273,7 @@ class EDACTV(EDAC):
             c0=c0,
             c0_factor=c0_factor,
             eta=eta,
+            ghost_velocity=ghost_velocity,
         )
         self.allow_free_surface = bool(allow_free_surface)
         self.pb_factor = float(pb_factor)
@@ -297,9 +317,8 @@ class EDACTV(EDAC):
         )
 
     def evaluate(self, system: Any, t: float) -> None:
-        p = self.p
         system.number_density(set_rho=True)
-        system.wall_bc(p["g"], False)
+        self.wall_state(system, False)
         # tv_rates finds the neighbour average of p (pavg) itself, row by row
         system.tv_rates(self.rate_params())
         if self.after_rates is not None:

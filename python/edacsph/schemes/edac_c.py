@@ -24,12 +24,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from .. import _core
 from .base import C0, C0_FACTOR, ETA, HDX, KERNEL, Scheme
 from .edac import ALLOW_FREE_SURFACE, EDAC_ALPHA
 from .options import Option
+from .walls import GHOST_VELOCITY, GhostVelocity
 
 SHIFT = Option(
     "shift",
@@ -55,18 +54,6 @@ POISSON_DIFFUSION = Option(
     "Poisson equation, instead of lap p: it damps acoustic noise, not the flow's own pressure",
 )
 
-GHOST_VELOCITY = Option(
-    "ghost_velocity",
-    str,
-    "the walls' no-slip ghost velocity: adami (2 u_w less the fluid's Shepard mean) or linear "
-    "(the fluid's mean mirrored by the ratio of the wall particle's and the mean's distances from "
-    "the surface: a linear profile is continued through the wall)",
-    choices=("adami", "linear"),
-)
-
-#: the wall columns of the linear ghost velocity: each wall particle less its foot on the surface
-OFFSETS = ("dwx", "dwy", "dwz")
-
 #: why edac-c refuses free surfaces (Scheme.refuse_free_surface)
 FREE_SURFACE_REASON = (
     "the correction matrix is that of a truncated kernel support and the particle shifting "
@@ -74,7 +61,7 @@ FREE_SURFACE_REASON = (
 )
 
 
-class EDACC(Scheme):
+class EDACC(GhostVelocity, Scheme):
     """EDAC with corrected gradients, a consistent viscous operator and particle shifting.
 
     Parameters
@@ -144,8 +131,6 @@ class EDACC(Scheme):
         self.poisson_diffusion = bool(poisson_diffusion)
         self.ghost_velocity = str(ghost_velocity)
         self._fluid: Any = None
-        self._wall: Any = None
-        self._offsets_found = False
         self.allow_free_surface = bool(allow_free_surface)
 
     @classmethod
@@ -173,44 +158,24 @@ class EDACC(Scheme):
         # sigma for the shared number_density stage (edac-c itself reads the walls' m/rho)
         props = dict(p=0.0, sigma=0.0)
         props.update({k: 0.0 for k in ("ug", "vg", "wg")[:dim]})
-        if self.ghost_velocity == "linear":
-            props.update({k: 0.0 for k in OFFSETS[:dim]})
+        props.update(self.ghost_wall_properties(dim))
         return props
-
-    def snapshot_layout(self, dim: int) -> dict[str, dict[str, str]]:
-        layout = super().snapshot_layout(dim)
-        if self.ghost_velocity == "linear":  # found on the start lattice: a restart keeps them
-            layout["wall"].update({k: "state" for k in OFFSETS[:dim]})
-        return layout
 
     def configure(self, scene: Any) -> dict[str, Any]:
         p = super().configure(scene)
         self._fluid = scene.fluid  # the shift with reference volumes sets its rho for the pass
-        self._wall = scene.wall
-        self._offsets_found = False
         p.update(
             alpha=self.alpha,
             nu_edac=self.alpha * p["h"] * p["c0"] / 8.0,
             shift=self.shift,
             shift_limit=self.shift_limit,
             poisson=1.0 if self.poisson_diffusion else 0.0,
-            # the linear ghost velocity's least distance of the fluid's mean from the surface
-            d_floor=0.5 * p["dx"] if self.ghost_velocity == "linear" else 0.0,
         )
+        self.bind_walls(scene)
         return p
 
     def check_scene(self, scene: Any) -> None:
         self.refuse_free_surface(scene, self.allow_free_surface, FREE_SURFACE_REASON)
-        if self.ghost_velocity != "linear":
-            return
-        for name, body in getattr(scene, "bodies", {}).items():
-            m = body.motion
-            if getattr(m, "rotation", None) is not None or getattr(m, "rotates", False):
-                raise ValueError(
-                    f"scheme 'edac-c' with ghost_velocity='linear': body {name!r} rotates, but the "
-                    "wall offsets are found once and would not turn with it; use "
-                    "ghost_velocity='adami'"
-                )
 
     def rate_params(self) -> Any:
         """The core's parameters of the edac-c stages (``_core.EdacCParams``), from ``self.p``."""
@@ -228,28 +193,14 @@ class EDACC(Scheme):
         )
 
     def evaluate(self, system: Any, t: float) -> None:
-        p = self.p
         params = self.rate_params()
         # the fluid-wall sums of sigma; the walls' own volume is m/rho
         system.number_density(set_rho=True, wall_sigma=False)
-        if p["d_floor"] > 0.0 and not self._offsets_found:
-            self._find_offsets(system)
-        system.wall_bc(p["g"], False, p["d_floor"])
+        self.wall_state(system, False)
         system.edac_c_gradients(params)
         system.edac_c_rates(params)
         if self.after_rates is not None:
             self.after_rates(system)
-
-    def _find_offsets(self, system: Any) -> None:
-        """The linear ghost velocity's wall offsets, on a scene's first evaluation (the start
-        lattice); a restarted scene brings them from its snapshot (any nonzero: kept)."""
-        self._offsets_found = True
-        wall = self._wall
-        if wall is None or len(wall) == 0:
-            return
-        if any(np.any(np.asarray(wall[k]) != 0.0) for k in OFFSETS[: self.dim]):
-            return
-        system.wall_surface_offsets(0.5 * self.p["dx"])
 
     _SCALARS = [("p", "ap", "p0")]
 

@@ -38,6 +38,7 @@ from .. import _core
 from .base import C0, C0_FACTOR, ETA, HDX, KERNEL, Scheme
 from .edac import ALLOW_FREE_SURFACE
 from .options import Option
+from .walls import GHOST_VELOCITY, GhostVelocity
 
 PB_FACTOR = Option(
     "pb_factor", float, "background pressure p_b = pb_factor p0, p0 = rho0 c0^2 (0 = off)", lo=0.0
@@ -49,7 +50,7 @@ RECOMPUTE_WALL_SIGMA = Option(
 )
 
 
-class TVF(Scheme):
+class TVF(GhostVelocity, Scheme):
     """Adami, Hu & Adams (2013) transport velocity SPH.
 
     Parameters
@@ -60,6 +61,8 @@ class TVF(Scheme):
         keeping the lattice value 1/dx^D (default False, see the module notes)
     allow_free_surface : run a scene flagged ``free_surface`` anyway (to study the failure)
     kernel, hdx, c0, c0_factor, eta : as for every scheme (c0 defaults to c0_factor * U)
+    ghost_velocity : the walls' no-slip ghost velocity, ``adami`` or ``linear``
+        (:mod:`edacsph.schemes.walls`)
     """
 
     name = "tvf"
@@ -72,6 +75,7 @@ class TVF(Scheme):
         RECOMPUTE_WALL_SIGMA,
         ALLOW_FREE_SURFACE,
         ETA,
+        GHOST_VELOCITY,
     )
 
     def __init__(
@@ -84,8 +88,10 @@ class TVF(Scheme):
         recompute_wall_sigma: bool = False,
         allow_free_surface: bool = False,
         eta: float = 0.01,
+        ghost_velocity: str = "adami",
     ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
+        self.ghost_velocity = str(ghost_velocity)
         self.allow_free_surface = bool(allow_free_surface)
         self.recompute_wall_sigma = bool(recompute_wall_sigma)
         self.pb_factor = float(pb_factor)
@@ -109,6 +115,7 @@ class TVF(Scheme):
     def wall_properties(self, dim: int) -> dict[str, float]:
         props = dict(p=0.0, sigma=0.0)
         props.update({k: 0.0 for k in ("ug", "vg", "wg")[:dim]})
+        props.update(self.ghost_wall_properties(dim))
         return props
 
     def check_scene(self, scene: Any) -> None:
@@ -123,6 +130,7 @@ class TVF(Scheme):
             pb_factor=self.pb_factor,
             recompute_wall_sigma=self.recompute_wall_sigma,
         )
+        self.bind_walls(scene)
         return p
 
     def init_state(self, scene: Any) -> None:
@@ -151,7 +159,7 @@ class TVF(Scheme):
         p = self.p
         system.number_density(set_rho=True, wall_sigma=self.recompute_wall_sigma)
         system.linear_eos(p["rho0"], p["p0"])
-        system.wall_bc(p["g"], False)
+        self.wall_state(system, False)
         system.wall_density_from_pressure(p["rho0"], p["p0"])
         system.tv_rates(self.rate_params())
 

@@ -1,0 +1,115 @@
+"""The walls' linear ghost velocity (``ghost_velocity="linear"``, edacsph.schemes.walls) against
+NumPy on an exact linear profile, what it does to steady Couette flow, and the bodies it refuses.
+(Exact restart: test_restart.py; 1 vs 2 threads: test_determinism.py.)"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import edacsph
+from edacsph import ParticleArray, cases, lattice, schemes
+from edacsph.bodies import Motion
+
+SCHEMES = ("edac", "edac-tv", "tvf", "edac-c")
+
+
+def _couette_walls(scheme: str, ghost_velocity: str, nx: int = 10):
+    """A Couette scene with the exact steady profile u = U y / L set on the fluid, evaluated once;
+    the simulation and the scene's U and L."""
+    scene = cases.get("couette").make(nx=nx, layers=4)
+    P = scene.params
+    scene.fluid["u"][:] = P["U"] * scene.fluid["y"] / P["L"]
+    sim = edacsph.Simulation(scene, schemes.get(scheme, ghost_velocity=ghost_velocity), tf=0.0)
+    sim.scheme.evaluate(sim.system, 0.0)
+    return sim, P["U"], P["L"]
+
+
+def _linear_ghost_reference(sim) -> np.ndarray:
+    """u_g = u_w - (d_w / max(d_f, dx/2)) (u~ - u_w) in NumPy over all wall-fluid pairs (periodic
+    in x), d_f = (x_w - x~) . n - d_w; Adami's 2 u_w - u~ where the offset is 0."""
+    scene, kern, h = sim.scene, sim.scheme.kernel, sim.scheme.p["h"]
+    f, w = scene.fluid, scene.wall
+    xw = np.stack([w["x"], w["y"]], 1)
+    xf = np.stack([f["x"], f["y"]], 1)
+    d = xw[:, None, :] - xf[None, :, :]
+    period = scene.hi[0] - scene.lo[0]
+    d[..., 0] -= period * np.round(d[..., 0] / period)
+    W = kern.value(np.linalg.norm(d, axis=2), h)
+    sw = W.sum(1)
+    seen = sw > 1e-14  # the core's "no fluid near": Adami's 2 u_w with a zero mean
+    sw = np.where(seen, sw, 1.0)
+    mean_u = np.where(seen, (W @ np.asarray(f["u"])) / sw, 0.0)
+    xbar = np.einsum("wf,wfa->wa", W, d) / sw[:, None]
+    off = np.stack([w["dwx"], w["dwy"]], 1)
+    dw = np.linalg.norm(off, axis=1)
+    n = off / np.where(dw > 0, dw, 1.0)[:, None]
+    df = np.maximum(0.5 * scene.dx, np.einsum("wa,wa->w", xbar, n) - dw)
+    uw = np.asarray(w["u"])
+    return np.where(seen & (dw > 0), uw - dw / df * (mean_u - uw), 2 * uw - mean_u)
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+def test_linear_ghost_velocity_continues_a_linear_profile(scheme):
+    """The ghost velocity of every wall particle whose support reaches well into the fluid is the
+    fluid's linear profile continued to it (the fixed wall at y = 0 and the moving one at y = L
+    alike), to round-off; the offsets are each particle's depth below its surface along the
+    normal; the NumPy formula of the linear ghost, floor included, holds at every wall particle.
+    Adami's mirror (the default) misses the profile at every layer below the first."""
+    sim, U, L = _couette_walls(scheme, "linear")
+    w, dx = sim.scene.wall, sim.scene.dx
+    y = np.asarray(w["y"])
+    depth = np.where(y < 0.5 * L, -y, y - L)
+    found = np.asarray(w["dwy"]) != 0.0  # a fluid particle within the list radius
+    assert found[depth < 3 * dx].all()
+    np.testing.assert_allclose(np.abs(w["dwy"])[found], depth[found], rtol=1e-12, atol=1e-14 * L)
+    np.testing.assert_allclose(w["dwx"], 0.0, atol=1e-14 * L)
+    seen = depth < min(2.5 * dx, sim.scheme.kernel.radius(sim.scheme.p["h"]) - 1.5 * dx)
+    assert seen.sum() >= (depth < dx).sum() > 0  # the first layer of both walls at least
+    np.testing.assert_allclose(np.asarray(w["ug"])[seen], U * y[seen] / L, rtol=0, atol=1e-12 * U)
+    np.testing.assert_allclose(w["vg"], 0.0, atol=1e-14 * U)
+    np.testing.assert_allclose(w["ug"], _linear_ghost_reference(sim), rtol=1e-10, atol=1e-13 * U)
+    adami, *_ = _couette_walls(scheme, "adami")
+    miss = np.abs(np.asarray(adami.scene.wall["ug"]) - U * y / L)[seen & (depth > dx)]
+    assert miss.min() > 0.2 * U * dx / L, miss.min()
+
+
+def test_linear_ghost_velocity_makes_the_steady_couette_flow_second_order():
+    """Steady Couette flow (t = 100, the start-up modes decayed) under edac-c, whose operators
+    are second order: with the linear ghost velocity the error falls at second order, where
+    Adami's mirror leaves a first-order error at the first fluid rows. Bounds about 25 % above
+    this code's errors at nx = 10 and 20 and an order above 1.7; Adami's error at nx = 10, at
+    least ten times the linear one's, shows what the option removes (wall_ghost records)."""
+    C = cases.get("couette")
+    err = {}
+    for ghost, nxs in (("linear", (10, 20)), ("adami", (10,))):
+        for nx in nxs:
+            scene = C.make(nx=nx, layers=4)
+            sim = edacsph.Simulation(scene, "edac-c", tf=100.0, ghost_velocity=ghost)
+            sim.run()
+            err[ghost, nx] = C.errors(scene, sim.t)["linf"]
+    assert err["linear", 10] < 7.6e-6 and err["linear", 20] < 1.75e-6, err
+    assert np.log2(err["linear", 10] / err["linear", 20]) > 1.7, err
+    assert err["adami", 10] > 10 * err["linear", 10], err
+
+
+@pytest.mark.parametrize("scheme", ("edac", "edac-c"))
+def test_linear_ghost_velocity_refuses_rotating_bodies(scheme):
+    """The offsets are found once: a body that turns would carry stale ones, so it is refused
+    in one line; a body that only translates is accepted, and Adami's mirror takes either."""
+
+    def scene_with(motion):
+        scene = cases.get("couette").make(nx=8, layers=4)
+        pts = lattice([0.4, 0.4], [0.6, 0.6], scene.dx)
+        rho0 = scene.params["rho0"]
+        body = ParticleArray("plate", x=pts[:, 0], y=pts[:, 1], m=rho0 * scene.dx**2, rho=rho0)
+        scene.remove_fluid(lambda x: np.all((x > 0.3) & (x < 0.7), axis=1))
+        scene.add_body("plate", body, motion)
+        return scene
+
+    turning = Motion(rotation=lambda t: 0.1 * t)
+    with pytest.raises(ValueError, match=f"scheme '{scheme}'.*body 'plate' rotates"):
+        edacsph.Simulation(scene_with(turning), scheme, tf=0.1, ghost_velocity="linear")
+    sliding = Motion(translation=lambda t: [0.01 * t, 0.0])
+    edacsph.Simulation(scene_with(sliding), scheme, tf=0.0, ghost_velocity="linear")
+    edacsph.Simulation(scene_with(turning), scheme, tf=0.0)
