@@ -70,7 +70,7 @@ def main(argv: list[str] | None = None) -> None:
             for ghost in args.ghosts:
                 for nx in sorted(args.nx):
                     rows.append(run(case, scheme, nx, args.tf, ghost))
-                print(json.dumps(rows[-1]), flush=True)
+                    print(json.dumps(rows[-1]), flush=True)
     rec = record.header("wall_ghost", __file__, argv)
     rec.update(conditions="1 thread (OMP_NUM_THREADS), shared machine", table=with_orders(rows))
     if args.json:
