@@ -1150,12 +1150,24 @@ def snap_scheme_options(snap: dict[str, Any]) -> dict[str, Any]:
     """The scheme options a snapshot records (format 2: inside ``params``), as written: old
     spellings are resolved by the scheme's constructor. Options recorded without ``hdx`` get the
     h/dx the run used (its numerics; else 1.0, the default before each kernel had its usual
-    h/dx), so that such a snapshot restarts as it ran."""
+    h/dx), so that such a snapshot restarts as it ran; options added later get the value the
+    snapshot's run had before they existed."""
     options = dict(snap.get("scheme_options") or snap["params"].get("scheme_options", {}))
     if "hdx" not in options:
         numerics = snap.get("numerics") or snap["params"]
         options["hdx"] = float(numerics.get("hdx", 1.0))
+    try:
+        table = _schemes.scheme_class(str(snap.get("scheme"))).option_table()
+    except ValueError:  # an unknown scheme: its restart says so
+        return options
+    for name, value in _OPTIONS_BEFORE_THEY_EXISTED.items():
+        if name in table and name not in options:
+            options[name] = value
     return options
+
+
+#: options that schemes gained later, with the value that every file written before ran with
+_OPTIONS_BEFORE_THEY_EXISTED = {"ghost_velocity": "adami"}
 
 
 def _scene_params_of_merged(merged: dict[str, Any], derived: dict[str, Any]) -> dict[str, Any]:
