@@ -113,3 +113,22 @@ def test_linear_ghost_velocity_refuses_rotating_bodies(scheme):
     sliding = Motion(translation=lambda t: [0.01 * t, 0.0])
     edacsph.Simulation(scene_with(sliding), scheme, tf=0.0, ghost_velocity="linear")
     edacsph.Simulation(scene_with(turning), scheme, tf=0.0)
+
+
+def test_a_scene_that_knows_its_surface_keeps_its_offsets():
+    """The cylinder case gives each ring particle its exact offset (depth R - r, radially inwards);
+    the linear ghost velocity keeps those instead of inferring them from the cut lattice, whose
+    fluid lies at no fixed distance from the circle."""
+    scene = cases.get("cylinder").make(re=20, nx=6)
+    w = scene.wall
+    x, y = np.asarray(w["x"]), np.asarray(w["y"])
+    r, R = np.hypot(x, y), 0.5 * scene.params["D"]
+    given = np.stack([np.asarray(w["dwx"]), np.asarray(w["dwy"])], 1).copy()
+    inside = r > 0
+    np.testing.assert_allclose(np.hypot(*given[inside].T), (R - r)[inside], rtol=1e-12)
+    np.testing.assert_allclose(
+        given[inside] * (r / (r - R))[inside, None], np.stack([x, y], 1)[inside]
+    )
+    sim = edacsph.Simulation(scene, "edac-tv", tf=0.0, ghost_velocity="linear")
+    sim.scheme.evaluate(sim.system, 0.0)
+    np.testing.assert_array_equal(np.stack([w["dwx"], w["dwy"]], 1), given)

@@ -6,7 +6,8 @@ A cylinder of diameter D centred at the origin; uniform inflow U across the plan
 with period H = D / blockage: for a flow symmetric about the wake axis (steady at Re = 20) this is
 the same as slip walls at y = +-H/2 (the mirror images of the cylinder in such walls form that
 periodic row), without wall particles. The cylinder is ``layers`` rings of wall particles inside
-r = D/2 (no slip: Adami walls), the named body ``cylinder`` (its drag and lift coefficients
+r = D/2 (no slip: Adami walls, each particle's depth below the surface given for the linear
+ghost velocity), the named body ``cylinder`` (its drag and lift coefficients
 ``cylinder_cd``, ``cylinder_cl`` in ``forces.csv``, with U and D as reference values); the fluid
 lattice fills the rest, zones included, moving at U.
 
@@ -54,6 +55,14 @@ def cylinder_particles(radius: float, dx: float, layers: int) -> np.ndarray:
         phi = (np.arange(n) + 0.5 * (k % 2)) * (2 * math.pi / n)
         pts.append(np.column_stack([r * np.cos(phi), r * np.sin(phi)]))
     return np.concatenate(pts)
+
+
+def surface_offsets(pts: np.ndarray, radius: float) -> np.ndarray:
+    """x - x_foot for points inside a circle of ``radius`` at the origin, x_foot the nearest point
+    of the circle (0 at the centre, where there is no foot)."""
+    r = np.hypot(pts[:, 0], pts[:, 1])
+    scale = np.where(r > 0, 1.0 - radius / np.where(r > 0, r, 1.0), 0.0)
+    return pts * scale[:, None]
 
 
 class Cylinder(Case):
@@ -107,6 +116,11 @@ class Cylinder(Case):
         fluid = ParticleArray("fluid", dim=2, x=fp[:, 0], y=fp[:, 1], m=m, rho=rho0, u=U)
         fluid.add_property("p", 0.0)
         body = ParticleArray("cylinder", dim=2, x=wp[:, 0], y=wp[:, 1], m=m, rho=rho0)
+        # each ring particle less its foot on the circle: the linear ghost velocity's offsets,
+        # exact here (the cut lattice leaves the fluid at no fixed distance from the surface,
+        # from which a scheme would otherwise infer them)
+        for name, col in zip(("dwx", "dwy"), surface_offsets(wp, 0.5 * D).T, strict=True):
+            body.add_property(name, col)
         params = dict(
             rho0=rho0, nu=U * D / p.re, U=U, D=D, Re=p.re, blockage=D / H, H=H, g=[0.0, 0.0]
         )

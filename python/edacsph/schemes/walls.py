@@ -66,7 +66,9 @@ class GhostVelocity:
 
     def wall_state(self, system: Any, clamp_p: bool) -> None:
         """Adami's wall pressure and the ghost velocity; the linear one finds the offsets on a
-        scene's first evaluation (the start lattice), unless a restart brought them."""
+        scene's first evaluation (the start lattice), unless the scene set them (a case that
+        knows its surfaces, e.g. the cylinder's) or a restart brought them: any nonzero offset
+        keeps them all."""
         d_floor = self.p.get("d_floor", 0.0)
         if d_floor > 0.0 and not self._offsets_found:
             self._offsets_found = True
