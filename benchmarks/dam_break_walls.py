@@ -134,9 +134,9 @@ def run_edacsph(nx: int, variant: str, tf: float, sample: float) -> dict[str, An
     sch = edacsph.schemes.get("edac", **opts)
     scene = cases.get("dam_break").make(scheme=sch, nx=nx)
     scene.fluid.add_property("id", np.arange(len(scene.fluid), dtype=float))
-    sim = edacsph.Simulation(scene, sch, tf=tf, threads=1, checkpoint_every=0)
-    mon = WallMonitor(scene, sch.wall_layers(2), max(1, int(round(sample / sim.dt))))
-    sim._attach_writers(None, [mon])
+    mon = WallMonitor(scene, sch.wall_layers(2), 1)
+    sim = edacsph.Simulation(scene, sch, tf=tf, threads=1, checkpoint_every=0, writers=[mon])
+    mon.every_sample = max(1, int(round(sample / sim.dt)))  # the step is known now
     status = "ok"
     t0 = time.perf_counter()
     try:

@@ -201,7 +201,8 @@ def test_frontier_finds_edac_tv_cost_at_edac_c_error(tmp_path: Path) -> None:
 
 def test_dam_break_walls_writes_its_record(tmp_path: Path) -> None:
     """A short coarse run per variant: the record's table has the measured columns render.py
-    shows, a row per run and the experiments' rows."""
+    shows, a row per run and the experiments' rows; the monitor sampled the run (its speeds,
+    time-step ratio and front are measured, not left at their starting values)."""
     out = tmp_path / "walls.json"
     res = run(
         "dam_break_walls.py",
@@ -216,6 +217,9 @@ def test_dam_break_walls_writes_its_record(tmp_path: Path) -> None:
     for r in rows:
         assert r["status"] == "ok" and r["t"] == pytest.approx(0.05)
         assert r["penetration_dx"] < 0.5 and r["through"] == 0
+    for r in rec["runs"]:
+        assert r["umax"] > 0 and r["amax"] > 0 and 0 < r["dt_adaptive_over_fixed"] < 10, r
+        assert len(r["series"]["T"]) > 1 and r["series"]["T"][-1] > 0, r["series"]
     assert {r["code"] for r in rec["table"]} >= {"koshizuka_oka", "martin_moyce"}
 
 
