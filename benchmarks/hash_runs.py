@@ -51,6 +51,14 @@ RUNS: list[tuple[str, str, dict[str, Any], str, dict[str, Any], int]] = [
     ("edac-c", "taylor_green", dict(nx=20, perturb=0.1), "edac-c", {}, 40),
     ("edac-c-walls", "cavity", dict(nx=12, layers=4), "edac-c", {}, 40),
     (
+        "edac-tv-linear-walls",
+        "couette",
+        dict(nx=10, layers=3),
+        "edac-tv",
+        dict(ctvf=False, ghost_velocity="linear"),
+        40,
+    ),
+    (
         "edac-av-dam",
         "dam_break",
         dict(nx=8),
