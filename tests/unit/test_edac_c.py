@@ -68,12 +68,12 @@ def test_allocates_its_columns_only():
 
 @pytest.mark.parametrize(
     "case,bounds",
-    [("poiseuille", {10: 0.022, 20: 0.0065}), ("couette", {10: 0.0073, 20: 0.0018})],
+    [("poiseuille", {10: 0.018, 20: 0.0049}), ("couette", {10: 0.0073, 20: 0.0019})],
 )
 def test_channel_with_walls_converges(case, bounds):
-    """The channel's start-up flow between Adami walls (Couette: a fixed and a moving one)
-    against the series solution at t = 10: bounds about 20 % above this code's errors at
-    nx = 10 and 20, order above 1.5."""
+    """The channel's start-up flow between Adami walls with the linear ghost velocity (Couette:
+    a fixed and a moving one) against the series solution at t = 10: bounds about 20 % above
+    this code's errors at nx = 10 and 20, order above 1.5 (steady flow: test_wall_ghost.py)."""
     C = cases.get(case)
     err = {}
     for nx in (10, 20):

@@ -3,6 +3,7 @@ as the uninterrupted run; output snapshots are for viewing and refuse a restart.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import h5py
@@ -445,3 +446,32 @@ def test_cli_restart_refuses_a_tf_already_reached(tmp_path, capsys, monkeypatch)
         assert f"{given} is not after the checkpoint's time" in err and err.count("\n") == 1, err
     assert {p: p.stat().st_mtime_ns for p in d.rglob("*") if p.is_file()} == before
     assert cli.main([*restart, "--tf", "0.03"]) == 0
+
+
+def test_a_file_written_before_ghost_velocity_restarts_with_adamis_walls(tmp_path):
+    """edac-c's walls became linear by default after files were written without the option:
+    such a file ran with Adami's mirror, so its restart must too, and continue it bitwise."""
+    mod = cases.get("couette")
+    full = tmp_path / "full"
+    sim = edacsph.Simulation(
+        mod.make(nx=8, layers=4),
+        "edac-c",
+        tf=1e6,
+        max_steps=40,
+        output_dir=full,
+        pfreq=20,
+        checkpoint_every=1,
+        ghost_velocity="adami",
+    )
+    sim.run()
+    start, end = list_checkpoints(full)[:2]
+    with h5py.File(start, "r+") as f:  # as the files written before the option
+        options = json.loads(f.attrs["scheme_options"])
+        del options["ghost_velocity"]
+        f.attrs["scheme_options"] = json.dumps(options)
+    sim2 = edacsph.Simulation.restart(start, tf=1e6, max_steps=40, output_dir=tmp_path / "part")
+    assert sim2.scheme.ghost_velocity == "adami"
+    sim2.run()
+    a, b = read_snapshot(end), read_snapshot(list_checkpoints(tmp_path / "part")[-1])
+    for prop, values in a["arrays"]["fluid"].items():
+        np.testing.assert_array_equal(values, b["arrays"]["fluid"][prop], err_msg=prop)

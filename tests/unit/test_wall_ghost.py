@@ -112,7 +112,7 @@ def test_linear_ghost_velocity_refuses_rotating_bodies(scheme):
         edacsph.Simulation(scene_with(turning), scheme, tf=0.1, ghost_velocity="linear")
     sliding = Motion(translation=lambda t: [0.01 * t, 0.0])
     edacsph.Simulation(scene_with(sliding), scheme, tf=0.0, ghost_velocity="linear")
-    edacsph.Simulation(scene_with(turning), scheme, tf=0.0)
+    edacsph.Simulation(scene_with(turning), scheme, tf=0.0, ghost_velocity="adami")
 
 
 def test_a_scene_that_knows_its_surface_keeps_its_offsets():

@@ -9,7 +9,8 @@ arXiv 2107.11859), the operators are consistent:
   L_i grad W_ij, L_i = (sum_j V_j grad W_ij (x_j - x_i)^T)^-1, found by a pre-pass
   (``edac_c_gradients``) that also gives the corrected velocity gradient;
 * the viscous Laplacian in Morris's form less its first-order error, with that gradient;
-* volumes V = 1/sigma (number density, rho = m sigma), walls by Adami, Hu & Adams (2012);
+* volumes V = 1/sigma (number density, rho = m sigma), walls by Adami, Hu & Adams (2012) with
+  the ghost velocity that continues a linear profile (``ghost_velocity``, edacsph.schemes.walls);
 * particles move with u; after every step they are shifted (Sun et al. 2017) and u and p are
   corrected to the new positions by their Taylor series (``edac_c_shift``).
 
@@ -78,10 +79,10 @@ class EDACC(GhostVelocity, Scheme):
     poisson_diffusion : diffuse the residual of the pressure Poisson equation,
         lap p + rho tr(grad u grad u), instead of lap p (nu_edac lap p alone diffuses the
         incompressible pressure field too, an error proportional to h)
-    ghost_velocity : ``adami`` (Adami et al. 2012) or ``linear``: the ghost velocity that
-        continues a linear profile through the wall (after Morris et al. 1997), from each wall
-        particle's depth below the surface, found once on the start lattice (the fluid half a
-        spacing from the surface) and kept in the wall columns dwx, dwy[, dwz]
+    ghost_velocity : ``linear`` (default): the walls' ghost velocity continues a linear profile
+        through the wall (after Morris et al. 1997), from each wall particle's depth below the
+        surface, found once on the start lattice (the fluid half a spacing from the surface) and
+        kept in the wall columns dwx, dwy[, dwz]; ``adami``: Adami et al.'s mirror, first order
     allow_free_surface : run a free-surface scene anyway (to study the failure)
     """
 
@@ -120,7 +121,7 @@ class EDACC(GhostVelocity, Scheme):
         shift_limit: float = 0.2,
         shift_volume: str = "reference",
         poisson_diffusion: bool = False,
-        ghost_velocity: str = "adami",
+        ghost_velocity: str = "linear",
         allow_free_surface: bool = False,
     ) -> None:
         super().__init__(kernel=kernel, hdx=hdx, c0=c0, c0_factor=c0_factor, eta=eta)
