@@ -50,6 +50,7 @@ RUNS: list[tuple[str, str, dict[str, Any], str, dict[str, Any], int]] = [
     ("tvf-walls", "cavity", dict(nx=12, layers=3), "tvf", {}, 40),
     ("edac-c", "taylor_green", dict(nx=20, perturb=0.1), "edac-c", {}, 40),
     ("edac-c-walls", "cavity", dict(nx=12, layers=4), "edac-c", {}, 40),
+    ("edac-c-adami", "cavity", dict(nx=12, layers=4), "edac-c", dict(ghost_velocity="adami"), 40),
     (
         "edac-tv-linear-walls",
         "couette",
