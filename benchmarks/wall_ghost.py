@@ -73,12 +73,10 @@ def main(argv: list[str] | None = None) -> None:
                     print(json.dumps(rows[-1]), flush=True)
     rec = record.header("wall_ghost", __file__, argv)
     rec.update(conditions="1 thread (OMP_NUM_THREADS), shared machine", table=with_orders(rows))
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(record.strict(rec), fh, indent=1)
-    if args.record:
-        print(f"wrote {record.write(rec)}")
-    else:
+    paths = ([args.json] if args.json else []) + ([None] if args.record else [])
+    for path in paths:
+        print(f"wrote {record.write(rec, path)}")
+    if not paths:
         print(json.dumps(record.strict(rec), indent=1))
 
 
