@@ -68,7 +68,7 @@ def test_allocates_its_columns_only():
 
 @pytest.mark.parametrize(
     "case,bounds",
-    [("poiseuille", {10: 0.018, 20: 0.0049}), ("couette", {10: 0.0073, 20: 0.0019})],
+    [("poiseuille", {10: 0.018, 20: 0.0049}), ("couette", {10: 0.0073, 20: 0.0018})],
 )
 def test_channel_with_walls_converges(case, bounds):
     """The channel's start-up flow between Adami walls with the linear ghost velocity (Couette:
