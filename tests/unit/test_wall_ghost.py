@@ -132,3 +132,20 @@ def test_a_scene_that_knows_its_surface_keeps_its_offsets():
     sim = edacsph.Simulation(scene, "edac-tv", tf=0.0, ghost_velocity="linear")
     sim.scheme.evaluate(sim.system, 0.0)
     np.testing.assert_array_equal(np.stack([w["dwx"], w["dwy"]], 1), given)
+
+
+def test_the_core_stages_refuse_walls_without_offsets_and_a_bad_spacing():
+    """Called straight on the system: the linear wall state on walls that have no offset columns
+    (a scheme with Adami's walls allocated none), and offsets from a spacing that is not
+    positive, are refused in one line each; nothing is read past the arrays."""
+    scene = cases.get("couette").make(nx=8, layers=4)
+    sim = edacsph.Simulation(scene, "edac", tf=0.0)
+    g = sim.scheme.p["g"]
+    with pytest.raises(ValueError, match="wall_bc: the wall has no property 'dwx'"):
+        sim.system.wall_bc(g, False, 0.5 * scene.dx)
+    with pytest.raises(ValueError, match="wall_surface_offsets: the wall has no property 'dwx'"):
+        sim.system.wall_surface_offsets(0.5 * scene.dx)
+    lin = edacsph.Simulation(cases.get("couette").make(nx=8, layers=4), "edac-c", tf=0.0)
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="half_dx must be > 0"):
+            lin.system.wall_surface_offsets(bad)
