@@ -861,6 +861,7 @@ class Simulation:
             lay = dict(wall)
             if b.motion is not None:
                 lay.update({c: "state" for c in REF_COLUMNS[: sc.dim]})
+            lay.update(self.scheme.body_layout(name))
             out[name] = lay
         return out
 

@@ -1,5 +1,5 @@
 """The walls' linear ghost velocity (``ghost_velocity="linear"``, edacsph.schemes.walls) against
-NumPy on an exact linear profile, what it does to steady Couette flow, and the bodies it refuses.
+NumPy on an exact linear profile, what it does to steady Couette flow, and bodies that turn.
 (Exact restart: test_restart.py; 1 vs 2 threads: test_determinism.py.)"""
 
 from __future__ import annotations
@@ -93,26 +93,70 @@ def test_linear_ghost_velocity_makes_the_steady_couette_flow_second_order():
     assert err["adami", 10] > 10 * err["linear", 10], err
 
 
+def _channel_with_plate(motion):
+    """A Couette channel with a square plate in the middle, moved by ``motion``."""
+    scene = cases.get("couette").make(nx=8, layers=4)
+    pts = lattice([0.4, 0.4], [0.6, 0.6], scene.dx)
+    rho0 = scene.params["rho0"]
+    body = ParticleArray("plate", x=pts[:, 0], y=pts[:, 1], m=rho0 * scene.dx**2, rho=rho0)
+    scene.remove_fluid(lambda x: np.all((x > 0.3) & (x < 0.7), axis=1))
+    scene.add_body("plate", body, motion)
+    return scene
+
+
+def _turning():
+    """Turned by half a radian at the start, then slowly (at the channel's speeds)."""
+    return Motion(rotation=lambda t: 0.5 + 2e-3 * t)
+
+
 @pytest.mark.parametrize("scheme", ("edac", "edac-c"))
-def test_linear_ghost_velocity_refuses_rotating_bodies(scheme):
-    """The offsets are found once: a body that turns would carry stale ones, so it is refused
-    in one line; a body that only translates is accepted, and Adami's mirror takes either."""
+def test_a_turning_body_turns_its_offsets(scheme):
+    """A body that turns carries its offsets with it: those found on the start lattice are
+    kept turned back to the body's frame, and at every evaluation they are turned by the body's
+    angle, to round-off, while the fixed walls' stay as found; a body that only translates
+    keeps its own."""
+    scene = _channel_with_plate(_turning())
+    sim = edacsph.Simulation(scene, scheme, tf=20.0, max_steps=40, ghost_velocity="linear")
+    sim.scheme.evaluate(sim.system, 0.0)
+    w, sl = scene.wall, slice(scene.bodies["plate"].start, scene.bodies["plate"].stop)
+    start = np.stack([np.array(w["dwx"]), np.array(w["dwy"])], 1)
+    assert np.hypot(*start[sl].T).min() > 0  # the plate's particles all see fluid
+    R = lambda th: np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])  # noqa: E731
+    own = np.stack([w["dwx0"], w["dwy0"]], 1)[sl]
+    np.testing.assert_allclose(own, start[sl] @ R(-0.5).T, rtol=0, atol=1e-15)
+    sim.run()
+    sim.scheme.evaluate(sim.system, sim.t)  # at the body's last angle
+    th = scene.bodies["plate"].angle
+    assert th > 0.51, th  # it turned
+    now = np.stack([np.asarray(w["dwx"]), np.asarray(w["dwy"])], 1)
+    np.testing.assert_allclose(now[sl], own @ R(th).T, rtol=0, atol=1e-15)
+    assert np.abs(now[sl] - start[sl]).max() > 1e-4
+    fixed = np.ones(len(w), bool)
+    fixed[sl] = False
+    np.testing.assert_array_equal(now[fixed], start[fixed])
+    scene = _channel_with_plate(Motion(translation=lambda t: [0.01 * t, 0.0]))
+    edacsph.Simulation(scene, scheme, tf=0.0, ghost_velocity="linear")
+    assert "dwx0" not in scene.wall
 
-    def scene_with(motion):
-        scene = cases.get("couette").make(nx=8, layers=4)
-        pts = lattice([0.4, 0.4], [0.6, 0.6], scene.dx)
-        rho0 = scene.params["rho0"]
-        body = ParticleArray("plate", x=pts[:, 0], y=pts[:, 1], m=rho0 * scene.dx**2, rho=rho0)
-        scene.remove_fluid(lambda x: np.all((x > 0.3) & (x < 0.7), axis=1))
-        scene.add_body("plate", body, motion)
-        return scene
 
-    turning = Motion(rotation=lambda t: 0.1 * t)
-    with pytest.raises(ValueError, match=f"scheme '{scheme}'.*body 'plate' rotates"):
-        edacsph.Simulation(scene_with(turning), scheme, tf=0.1, ghost_velocity="linear")
-    sliding = Motion(translation=lambda t: [0.01 * t, 0.0])
-    edacsph.Simulation(scene_with(sliding), scheme, tf=0.0, ghost_velocity="linear")
-    edacsph.Simulation(scene_with(turning), scheme, tf=0.0, ghost_velocity="adami")
+def test_a_turning_body_restarts_bitwise_with_the_linear_ghost(tmp_path):
+    """The body-frame offsets are in the body's snapshot group: 10 + 10 steps are bitwise 20."""
+    full = _channel_with_plate(_turning())
+    run = edacsph.Simulation(full, "edac-c", tf=20.0, max_steps=20)
+    run.run()
+    full_t = run.t
+    half = _channel_with_plate(_turning())
+    sim = edacsph.Simulation(half, "edac-c", tf=20.0, max_steps=10, output_dir=tmp_path)
+    sim.run()
+    again = edacsph.Simulation.restart(
+        sim.info.checkpoints[-1], tf=20.0, max_steps=20, motions={"plate": _turning()}
+    )
+    again.run()
+    assert again.t == full_t > again.dt * 19
+    for k in ("x", "y", "u", "v", "p"):
+        assert np.array_equal(again.scene.fluid[k], full.fluid[k]), k
+    for k in ("dwx", "dwy", "dwx0", "dwy0", "ug", "vg"):
+        assert np.array_equal(again.scene.wall[k], full.wall[k]), k
 
 
 def test_a_scene_that_knows_its_surface_keeps_its_offsets():

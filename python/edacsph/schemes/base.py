@@ -297,6 +297,11 @@ class Scheme(metaclass=_SchemeMeta):
         wall.update({n: "view" for n in self.derived_wall})
         return {"fluid": fluid, "wall": wall}
 
+    def body_layout(self, name: str) -> dict[str, str]:
+        """The properties a named body's snapshot group holds beyond the wall's layout, and how
+        (as in :meth:`snapshot_layout`); none unless a scheme keeps state per body."""
+        return {}
+
     def restart_fields(self, dim: int) -> dict[str, list[str]]:
         """Per particle array, the properties a default snapshot holds (see
         :meth:`snapshot_layout`); everything else (integrator scratch, number density, ...) is
