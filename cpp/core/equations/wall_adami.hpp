@@ -23,7 +23,8 @@
 
 namespace edacsph::eq {
 
-template <int D>
+// Centroid: also sum W x_wf, the fluid's weighted centroid that only the linear ghost velocity reads.
+template <int D, bool Centroid = false>
 struct WallSums {
   double w = 0.0, pw = 0.0;
   Vec<D> rhox = Vec<D>::Zero(), uw = Vec<D>::Zero(), x = Vec<D>::Zero();
@@ -32,20 +33,20 @@ struct WallSums {
     pw += pf * W;
     rhox += rhof * W * xwf;
     uw += W * uf;
-    x += W * xwf;
+    if constexpr (Centroid) x += W * xwf;
   }
 };
 
 // Shepard sums below this count as "no fluid near": the wall keeps p = 0 and a ghost velocity 2 u_w.
 constexpr double kWallEmpty = 1e-14;
 
-template <int D>
-inline double adami_pressure(const WallSums<D>& s, const Vec<D>& g) {
+template <int D, bool C>
+inline double adami_pressure(const WallSums<D, C>& s, const Vec<D>& g) {
   return s.w > kWallEmpty ? (s.pw + g.dot(s.rhox)) / s.w : 0.0;
 }
 
-template <int D>
-inline Vec<D> adami_ghost_velocity(const WallSums<D>& s, const Vec<D>& uw) {
+template <int D, bool C>
+inline Vec<D> adami_ghost_velocity(const WallSums<D, C>& s, const Vec<D>& uw) {
   const Vec<D> mean = s.w > kWallEmpty ? Vec<D>(s.uw / s.w) : Vec<D>::Zero();
   return 2.0 * uw - mean;
 }
@@ -53,7 +54,8 @@ inline Vec<D> adami_ghost_velocity(const WallSums<D>& s, const Vec<D>& uw) {
 // The linear ghost velocity above. offset = d_w n_w, the wall particle's position less its foot on
 // the surface (0: no surface known, Adami's mirror); d_floor > 0 is the least d_f.
 template <int D>
-inline Vec<D> linear_ghost_velocity(const WallSums<D>& s, const Vec<D>& uw, const Vec<D>& offset, double d_floor) {
+inline Vec<D> linear_ghost_velocity(const WallSums<D, true>& s, const Vec<D>& uw, const Vec<D>& offset,
+                                    double d_floor) {
   const double dw = offset.norm();
   if (!(s.w > kWallEmpty) || !(dw > 0.0)) return adami_ghost_velocity(s, uw);
   const Vec<D> mean = s.uw / s.w;

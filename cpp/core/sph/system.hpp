@@ -27,6 +27,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../cell_list.hpp"
@@ -476,20 +477,29 @@ class System {
     const double* pf = f.data("p");
     const double* rhof = f.data("rho");
     double* pw = w.data("p");
-    for_each_particle(w.size(), [&](std::size_t k) {
-      const Vec<D> xk = load<D>(xw, k);
-      eq::WallSums<D> s;
-      for_each_pair(box_, wf_, k, xk, xf, [&](const Pair<D>& q) {
-        const auto j = static_cast<std::size_t>(q.j);
-        s.add(kern.W(q.r), pf[j], rhof[j], q.xij, load<D>(uf, j));
+    auto each_wall = [&](auto linear_tag) {
+      constexpr bool lin = decltype(linear_tag)::value;
+      for_each_particle(w.size(), [&](std::size_t k) {
+        const Vec<D> xk = load<D>(xw, k);
+        eq::WallSums<D, lin> s;
+        for_each_pair(box_, wf_, k, xk, xf, [&](const Pair<D>& q) {
+          const auto j = static_cast<std::size_t>(q.j);
+          s.add(kern.W(q.r), pf[j], rhof[j], q.xij, load<D>(uf, j));
+        });
+        double p = eq::adami_pressure(s, g);
+        if (clamp_p && p < 0.0) p = 0.0;
+        pw[k] = p;
+        const Vec<D> uk = load<D>(uw, k);
+        if constexpr (lin)
+          store<D>(ug, k, eq::linear_ghost_velocity(s, uk, load<D>(off, k), d_floor));
+        else
+          store<D>(ug, k, eq::adami_ghost_velocity(s, uk));
       });
-      double p = eq::adami_pressure(s, g);
-      if (clamp_p && p < 0.0) p = 0.0;
-      pw[k] = p;
-      const Vec<D> uk = load<D>(uw, k);
-      store<D>(ug, k,
-               linear ? eq::linear_ghost_velocity(s, uk, load<D>(off, k), d_floor) : eq::adami_ghost_velocity(s, uk));
-    });
+    };
+    if (linear)
+      each_wall(std::true_type{});
+    else
+      each_wall(std::false_type{});
   }
 
   // The wall columns dwx, dwy[, dwz] (the offset d_w n_w of the linear ghost velocity) from the
