@@ -550,12 +550,16 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "SPHERIC Test 2 dam break, WCSPH, Wendland C2 at h = 1.3 dx, alpha = 0.25, one thread, "
         "same dx: time of a step as the difference of a long and a short run; bytes per "
         "particle as the peak resident size over that of a tiny run. Particles include the "
-        "walls (edacsph: 3 layers and a solid obstacle; PySPH's example: 1 layer).",
+        "walls (edacsph: 3 layers and a solid obstacle; PySPH's example: 1 layer). Rows with "
+        "steps ran to a time (`--tf`): the long run's steps and edacsph's list builds in them "
+        "(a skin keeps the lists over several steps).",
         [
             ("code", "code"),
             ("dx", "dx"),
             ("particles", "particles"),
             ("fluid", "fluid"),
+            ("steps", "steps"),
+            ("list_builds", "list builds"),
             ("s_per_step", "s / step"),
             ("ns_per_particle_step", "ns / particle-step"),
             ("ns_per_fluid_step", "ns / fluid-particle-step"),

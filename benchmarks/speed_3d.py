@@ -9,7 +9,14 @@ compilation check) cancels; runs alternate between the codes so both see the sam
 per particle: the difference of the peak resident sizes of the long run and of a tiny run of the
 same code, over the difference of their particle counts.
 
+The long run is ``--long`` steps from rest, or with ``--tf`` the run to that time (the column
+collapsing and the front running: the flow a user waits for, where a neighbour list with a skin
+lasts fewer steps than at rest); PySPH's step count then comes from its ``profile_info.csv``
+(its time step adapts). ``--skin S [S ...]`` runs edacsph once per skin (a fraction of h; 0:
+lists rebuilt every step), each against the same PySPH runs.
+
     python benchmarks/speed_3d.py --dx 0.022 --short 5 --long 25 --record
+    python benchmarks/speed_3d.py --dx 0.03 --tf 0.4 --skin 0 0.3 --record
     python benchmarks/speed_3d.py --codes edacsph        # edacsph alone (no ratio, no record)
 """
 
@@ -36,12 +43,13 @@ import json, sys, edacsph
 from edacsph import cases
 edacsph.set_threads(1)
 c = cases.get("dam_break_3d")
-nx, steps = int(sys.argv[1]), int(sys.argv[2])
+nx, steps, tf, skin = int(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 opts = dict(c.scheme_options("wcsph"), av_alpha=0.25)
 sc = c.make(nx=nx, scheme=edacsph.schemes.get("wcsph", **opts))
-sim = edacsph.Simulation(sc, "wcsph", tf=100.0, max_steps=steps, **opts)
+sim = edacsph.Simulation(sc, "wcsph", tf=tf, max_steps=steps, skin=skin, quiet=True, **opts)
 sim.run()
-print(json.dumps(dict(particles=len(sc.fluid) + len(sc.wall), fluid=len(sc.fluid))))
+print(json.dumps(dict(particles=len(sc.fluid) + len(sc.wall), fluid=len(sc.fluid),
+                      steps=sim.step_count, builds=sim.system.builds)))
 """
 
 
@@ -57,19 +65,37 @@ def _timed(cmd: list[str], env: dict[str, str]) -> tuple[float, int, str]:
     return wall, usage.ru_maxrss * 1024, out
 
 
-def run_edacsph(nx: int, steps: int, env: dict[str, str]) -> dict:
-    wall, rss, out = _timed([sys.executable, "-c", WORKER, str(nx), str(steps)], env)
+def run_edacsph(
+    nx: int, steps: int, env: dict[str, str], tf: float = 100.0, skin: float = 0.0
+) -> dict:
+    cmd = [sys.executable, "-c", WORKER, str(nx), str(steps), repr(tf), repr(skin)]
+    wall, rss, out = _timed(cmd, env)
     info = json.loads(out.strip().splitlines()[-1])
     return dict(wall=wall, rss=rss, **info)
 
 
-def run_pysph(dx: float, steps: int, env: dict[str, str], tmp: Path) -> dict:
-    cmd = [PYSPH, "-m", "pysph.examples.dam_break_3d", "--dx", str(dx), "--max-steps", str(steps)]
+def run_pysph(
+    dx: float, steps: int, env: dict[str, str], tmp: Path, tf: float | None = None
+) -> dict:
+    cmd = [PYSPH, "-m", "pysph.examples.dam_break_3d", "--dx", str(dx)]
+    cmd += ["--tf", str(tf)] if tf is not None else ["--max-steps", str(steps)]
     cmd += ["--disable-output", "--no-openmp", "--alpha", "0.25", "-d", str(tmp)]
     wall, rss, out = _timed(cmd, env)
     m = re.search(r"(\d+) fluid, (\d+) boundary, (\d+) obstacle", out)
     counts = [int(v) for v in m.groups()] if m else [0, 0, 0]
-    return dict(wall=wall, rss=rss, particles=sum(counts), fluid=counts[0])
+    return dict(wall=wall, rss=rss, particles=sum(counts), fluid=counts[0], steps=_pysph_steps(tmp))
+
+
+def _pysph_steps(out_dir: Path) -> int | None:
+    """The steps of PySPH's last run in out_dir: the calls of its integrator's first stage."""
+    prof = out_dir / "profile_info.csv"
+    if not prof.exists():
+        return None
+    for line in prof.read_text().splitlines():
+        f = line.split(",")
+        if len(f) >= 5 and f[2] == "Integrator.stage1":
+            return int(f[3])
+    return None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -77,6 +103,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dx", type=float, default=0.022)
     ap.add_argument("--short", type=int, default=5)
     ap.add_argument("--long", type=int, default=25)
+    ap.add_argument(
+        "--tf", type=float, help="the long run goes to this time instead of --long steps"
+    )
+    ap.add_argument(
+        "--skin", type=float, nargs="+", default=[0.0], help="edacsph's list skins, in h"
+    )
     ap.add_argument("--record", action="store_true", help="file a record under results/")
     ap.add_argument(
         "--codes",
@@ -91,50 +123,72 @@ def main(argv: list[str] | None = None) -> int:
     env = dict(os.environ, OMP_NUM_THREADS="1")
     tmp = Path("/tmp") / f"speed3d-{os.getpid()}"
     nx = round(0.55 / args.dx)
+    long = "tf" if args.tf is not None else args.long
+    tf = 100.0 if args.tf is None else args.tf
+    coders = {
+        f"edacsph skin {s:g}" if len(args.skin) > 1 else "edacsph": (
+            "edacsph",
+            lambda n, s=s: run_edacsph(6, 1, env, skin=s),
+            lambda k, s=s: run_edacsph(nx, 10**9 if k == "tf" else k, env, tf, s),
+        )
+        for s in args.skin
+    }
+    coders["pysph"] = (
+        "pysph",
+        lambda n: run_pysph(0.09, 1, env, tmp),
+        lambda k: (
+            run_pysph(args.dx, 0, env, tmp, args.tf)
+            if k == "tf"
+            else run_pysph(args.dx, k, env, tmp)
+        ),
+    )
     runs = {}
-    for code, tiny in (
-        ("edacsph", lambda: run_edacsph(6, 1, env)),
-        ("pysph", lambda: run_pysph(0.09, 1, env, tmp)),
-    ):
+    for label, (code, tiny, _) in coders.items():
         if code in args.codes:
-            runs[code] = dict(tiny=tiny())
-    for steps in (args.short, args.long):  # alternate the codes
-        for code, fn in (
-            ("edacsph", lambda s: run_edacsph(nx, s, env)),
-            ("pysph", lambda s: run_pysph(args.dx, s, env, tmp)),
-        ):
-            if code not in runs:
+            runs[label] = dict(tiny=tiny(0))
+    for steps in (args.short, long):  # alternate the codes
+        for label, (_, _, fn) in coders.items():
+            if label not in runs:
                 continue
-            runs[code][steps] = fn(steps)
-            print(code, steps, runs[code][steps], flush=True)
+            runs[label][steps] = r = fn(steps)
+            print(label, steps, r, flush=True)
     table = []
-    for code, r in runs.items():
-        a, b, t = r[args.short], r[args.long], r["tiny"]
-        step = (b["wall"] - a["wall"]) / (args.long - args.short)
+    for label, r in runs.items():
+        a, b, t = r[args.short], r[long], r["tiny"]
+        nb = b["steps"] if long == "tf" else args.long
+        if nb is None:
+            raise RuntimeError(f"{label}: the step count of the run to tf was not found")
+        step = (b["wall"] - a["wall"]) / (nb - args.short)
+        row = dict(code=label, dx=args.dx, particles=b["particles"], fluid=b["fluid"], steps=nb)
+        if "builds" in b:
+            row["list_builds"] = b["builds"]
         table.append(
             dict(
-                code=code,
-                dx=args.dx,
-                particles=b["particles"],
-                fluid=b["fluid"],
+                row,
                 s_per_step=step,
                 ns_per_particle_step=1e9 * step / b["particles"],
                 ns_per_fluid_step=1e9 * step / b["fluid"],
-                bytes_per_particle=(b["rss"] - t["rss"]) / (b["particles"] - t["particles"]),
+                bytes_per_particle=(b["rss"] - t["rss"]) / (b["particles"] - t["particles"])
+                if b["particles"] > t["particles"]
+                else None,
             )
         )
     for row in table:
         print(row)
     if len(table) < 2:
         return 0
-    e, p = table
-    ratio = p["s_per_step"] / e["s_per_step"]
-    print(f"PySPH step / edacsph step = {ratio:.3g}")
+    p = table[-1]
+    ratios = {e["code"]: p["s_per_step"] / e["s_per_step"] for e in table[:-1]}
+    for code, ratio in ratios.items():
+        print(f"PySPH step / {code} step = {ratio:.3g}")
     if args.record:
         rec = record.header("speed_3d", __file__, sys.argv[1:], pysph="1.0b1")
         rec["conditions"] = "1 thread each, shared 2-core host"
         rec["table"] = table
-        rec["pysph_over_edacsph_step"] = ratio
+        if len(ratios) == 1:
+            rec["pysph_over_edacsph_step"] = next(iter(ratios.values()))
+        else:
+            rec["pysph_over_edacsph_step"] = ratios
         rec["runs"] = {k: {str(s): v for s, v in r.items()} for k, r in runs.items()}
         print(record.write(rec))
     return 0
