@@ -967,6 +967,14 @@ CATALOGUE: list[Entry] = [
         "more than half a periodic axis",
     ),
     E(
+        "run-adaptive-dt",
+        "Simulation",
+        "adaptive_dt = 'yes'",
+        _sim(adaptive_dt="yes"),
+        ValueError,
+        "adaptive_dt must be True or False",
+    ),
+    E(
         "run-maxsteps",
         "Simulation",
         "negative max_steps",

@@ -74,6 +74,19 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
     run.add_argument("--tf", type=_nonneg_float, help="final time")
     run.add_argument("--dt", type=_positive_float, help="fixed time step (default: stable step)")
     run.add_argument(
+        "--adaptive-dt",
+        dest="adaptive_dt",
+        action="store_true",
+        help="shorten each step to follow the fluid's largest speed and acceleration (never "
+        "longer than --dt or the stable step)",
+    )
+    run.add_argument(
+        "--skin",
+        type=_nonneg_float,
+        help="keep the neighbour lists over steps with this skin, a fraction of h (default 0: "
+        "rebuilt every step; about 0.3 shortens a slow flow's step)",
+    )
+    run.add_argument(
         "-d", "--directory", dest="directory", help="output directory (default: CASE_output)"
     )
     run.add_argument("--pfreq", type=_positive_int, default=100, help="snapshot every N steps")
@@ -190,6 +203,8 @@ def _run(args: argparse.Namespace) -> int:
         scheme,
         tf=tf,
         dt=args.dt,
+        adaptive_dt=args.adaptive_dt,
+        skin=args.skin,
         output_dir=outdir,
         pfreq=args.pfreq,
         max_steps=args.max_steps,
@@ -206,9 +221,10 @@ def _run(args: argparse.Namespace) -> int:
         writers=_forces(args, bool(scene.bodies)),
     )
     if not args.quiet:
+        le = "<" if sim.adaptive_dt else ""  # adaptive steps are at most the fixed one
         print(
             f"edacsph: {case.name} ({scene.dim}D) with {scheme.name}: {len(scene.fluid)} fluid particles, "
-            f"{0 if scene.wall is None else len(scene.wall)} wall particles, dt = {sim.dt:.4g}, "
+            f"{0 if scene.wall is None else len(scene.wall)} wall particles, dt {le}= {sim.dt:.4g}, "
             f"tf = {tf:g}, output in {outdir}/"
         )
     info = sim.run()
@@ -217,6 +233,7 @@ def _run(args: argparse.Namespace) -> int:
             f"edacsph: done: {info.steps} steps to t = {info.t:.6g} in {info.wall_time:.2f} s "
             f"({info.particle_steps_per_second / 1e6:.3g} M particle-steps/s), "
             f"{len(info.snapshots)} snapshots"
+            + (f", least step {info.dt_min:.4g}" if sim.adaptive_dt and info.steps else "")
         )
         _say_mass_balance(info)
     return _finish(args, case, sim, outdir, compare)
@@ -321,6 +338,16 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         raise ValueError(
             f"--rate-bits cannot change on restart: the snapshot's run carried {kept} "
             "(drop --rate-bits or give the snapshot's value)"
+        )
+    if args.adaptive_dt and not numerics.get("adaptive_dt"):
+        raise ValueError(
+            "--adaptive-dt cannot be turned on at a restart: the snapshot's run took fixed "
+            "steps (drop --adaptive-dt)"
+        )
+    if args.skin is not None and args.skin != float(numerics.get("skin", 0.0)):
+        raise ValueError(
+            f"--skin cannot change on restart: the snapshot's run had skin "
+            f"{float(numerics.get('skin', 0.0)):g} (drop --skin or give that value)"
         )
     tf = args.tf if args.tf is not None else case.tf
     t0 = float(snap["t"])

@@ -36,7 +36,7 @@ from .progress import Progress
 from .scene import Scene
 
 # Run settings recorded among the derived parameters (``numerics``) beside the scheme's own
-_RUN_KEYS = ("dt", "single_precision_rates", "rate_bits", "skin")
+_RUN_KEYS = ("dt", "single_precision_rates", "rate_bits", "skin", "adaptive_dt")
 
 #: default neighbour-list skin, a fraction of h (``Simulation(skin=...)``): none. A skin of about
 #: 0.3 h shortens the dam break's step but not Taylor-Green's, and it costs checkpoint size (the
@@ -58,6 +58,9 @@ class RunInfo:
     steps: int = 0
     t: float = 0.0
     dt: float = 0.0
+    #: the least step taken, the last one's cut to land on tf aside (below ``dt`` only with
+    #: ``adaptive_dt``)
+    dt_min: float = math.inf
     wall_time: float = 0.0
     snapshots: list[Path] = field(default_factory=list)
     checkpoints: list[Path] = field(default_factory=list)
@@ -86,6 +89,10 @@ class Simulation:
     scheme : a scheme name (``"edac"``) or a :class:`~edacsph.schemes.Scheme`
     tf : final time; the last step lands on it exactly
     dt : fixed time step (default: the scheme's stable step)
+    adaptive_dt : each step the least of ``dt`` and the steps that follow the fluid's largest
+        speed and acceleration, 0.25 h/(c0 + |u|max) and 0.25 sqrt(h/|a|max) (the stable step
+        takes the case's U and |g| for them), from the state and the last evaluation's
+        accelerations; never longer than ``dt``. A restart continues with the snapshot's setting
     output_dir : write output snapshots there (t = 0, every ``pfreq`` steps, and the end) and
         checkpoints into its ``checkpoints/`` subfolder
     max_steps : stop after this many steps even before ``tf``
@@ -133,6 +140,7 @@ class Simulation:
         *,
         tf: float,
         dt: float | None = None,
+        adaptive_dt: bool = False,
         output_dir: str | Path | None = None,
         pfreq: int = 100,
         max_steps: int | None = None,
@@ -203,6 +211,10 @@ class Simulation:
             raise ValueError(f"dt must be a positive finite number, got {dt!r}")
         self.numerics: dict[str, Any] = dict(self.scheme.p)
         self.numerics["dt"] = self.dt
+        if not isinstance(adaptive_dt, (bool, np.bool_)):
+            raise ValueError(f"adaptive_dt must be True or False, got {adaptive_dt!r}")
+        self.adaptive_dt = bool(adaptive_dt)
+        self.numerics["adaptive_dt"] = self.adaptive_dt
         _guard.check_mach(scene, float(self.numerics["c0"]), bool(allow_high_mach))
         # Carried rates optionally rounded to rate_bits significant bits of a float32 (see
         # _round_rates): smaller checkpoints, at the price of another trajectory; the default
@@ -394,6 +406,8 @@ class Simulation:
             rate_bits=int(numerics.get("rate_bits", 24)),
             # snapshots written before neighbour skins were rebuilt every step
             skin=float(numerics.get("skin", 0.0)),
+            # snapshots written before adaptive steps took the fixed one
+            adaptive_dt=bool(numerics.get("adaptive_dt", False)),
         )
         return scene, template, settings, snap
 
@@ -992,6 +1006,24 @@ class Simulation:
                 self.close()
                 raise
 
+    def _step_dt(self) -> float:
+        """The next step: ``dt``, or with ``adaptive_dt`` the least of it and the steps that
+        follow the fluid's largest speed and (last evaluated) acceleration now."""
+        if not self.adaptive_dt:
+            return self.dt
+        f, dim = self.scene.fluid, self.scene.dim
+        h, c0 = float(self.numerics["h"]), float(self.numerics["c0"])
+        u2 = np.asarray(f["u"]) ** 2
+        a2 = np.asarray(f["au"]) ** 2
+        for k in range(1, dim):
+            u2 += np.asarray(f["uvw"[k]]) ** 2
+            a2 += np.asarray(f[("au", "av", "aw")[k]]) ** 2
+        dt = min(self.dt, 0.25 * h / (c0 + math.sqrt(float(u2.max()))))
+        amax = math.sqrt(float(a2.max()))
+        if amax > 0.0:  # none before the first evaluation
+            dt = min(dt, 0.25 * math.sqrt(h / amax))
+        return dt
+
     def _run(self) -> RunInfo:
         n = len(self.scene.fluid)
         if self.step_count == 0:
@@ -1006,7 +1038,9 @@ class Simulation:
             while self.t < self.tf * (1 - 1e-12):
                 if self.max_steps is not None and self.step_count >= self.max_steps:
                     break
-                dt = min(self.dt, self.tf - self.t)
+                dt = self._step_dt()
+                self.info.dt_min = min(self.info.dt_min, dt)  # the last step's cut aside
+                dt = min(dt, self.tf - self.t)
                 reorder = self.step_count % self.reorder_every == 0
                 captured = self._before_step(dt)
                 try:
