@@ -19,7 +19,11 @@ With ``--pysph-dir DIR`` (output folders of ``/usr/bin/python3 -m pysph.examples
 layer) PySPH's front and right-wall pressure at the same points come beside them.
 
     python benchmarks/dam_break_walls.py [--nx 20 40] [--variants impact impact-noav clip]
-        [--tf 2.5] [--pysph-dir nx20=/tmp/db20 ...] [--json out.json] [--record]
+        [--tf 2.5] [--adaptive-dt] [--pysph-dir nx20=/tmp/db20 ...] [--json out.json] [--record]
+
+With ``--adaptive-dt`` every run takes steps that follow the flow (``Simulation(adaptive_dt=
+True)``, never longer than the fixed step); its variant is named with `` adaptive-dt`` and
+``dt_min_ratio`` is its least step over the fixed one.
 
 ``--json`` writes a benchmark record (``record.py``); ``--record`` files it under
 benchmarks/results/ as well. Runs are one thread each, in this process, one after another.
@@ -125,7 +129,9 @@ def fronts_at(T: list[float], Z: list[float], at: tuple[float, ...] = FRONT_T) -
     return [float(np.interp(t, T_, Z_)) if len(T_) and T_[-1] >= t else math.nan for t in at]
 
 
-def run_edacsph(nx: int, variant: str, tf: float, sample: float) -> dict[str, Any]:
+def run_edacsph(
+    nx: int, variant: str, tf: float, sample: float, adaptive_dt: bool = False
+) -> dict[str, Any]:
     import edacsph
     from edacsph import cases
 
@@ -135,7 +141,9 @@ def run_edacsph(nx: int, variant: str, tf: float, sample: float) -> dict[str, An
     scene = cases.get("dam_break").make(scheme=sch, nx=nx)
     scene.fluid.add_property("id", np.arange(len(scene.fluid), dtype=float))
     mon = WallMonitor(scene, sch.wall_layers(2), 1)
-    sim = edacsph.Simulation(scene, sch, tf=tf, threads=1, checkpoint_every=0, writers=[mon])
+    sim = edacsph.Simulation(
+        scene, sch, tf=tf, threads=1, checkpoint_every=0, writers=[mon], adaptive_dt=adaptive_dt
+    )
     mon.every_sample = max(1, int(round(sample / sim.dt)))  # the step is known now
     status = "ok"
     t0 = time.perf_counter()
@@ -146,12 +154,13 @@ def run_edacsph(nx: int, variant: str, tf: float, sample: float) -> dict[str, An
     wall = time.perf_counter() - t0
     return dict(
         nx=nx,
-        variant=variant,
+        variant=variant + (" adaptive-dt" if adaptive_dt else ""),
         options=VARIANTS[variant],
         status=status,
         t=sim.t,
         steps=sim.step_count,
         dt=sim.dt,
+        dt_min=sim.info.dt_min,
         wall_s=round(wall, 1),
         penetration_dx=round(mon.pen, 4),
         through=len(mon.through),
@@ -228,6 +237,7 @@ def table(runs: list[dict[str, Any]], pysph: dict[str, dict[str, Any]]) -> list[
             through=r["through"],
             p_peak=round(max(r["series"]["p"]), 3) if r["series"]["p"] else math.nan,
             dt_ratio=r["dt_adaptive_over_fixed"],
+            dt_min_ratio=round(r["dt_min"] / r["dt"], 4) if "dt_min" in r else None,
             wall_s=r["wall_s"],
         )
         for t, z in zip(FRONT_T, r["front"], strict=True):
@@ -255,6 +265,11 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--variants", nargs="+", default=["impact", "impact-noav"], choices=VARIANTS)
     ap.add_argument("--tf", type=float, default=2.5)
     ap.add_argument("--sample", type=float, default=0.005, help="seconds between samples")
+    ap.add_argument(
+        "--adaptive-dt",
+        action="store_true",
+        help="steps that follow the flow (Simulation(adaptive_dt))",
+    )
     ap.add_argument("--pysph-dir", nargs="*", default=[], help="LABEL=DIR of PySPH's outputs")
     ap.add_argument("--pysph", default="/usr/bin/python3", help="the Python that has PySPH")
     ap.add_argument("--json", help="write the record here")
@@ -264,7 +279,7 @@ def main(argv: list[str] | None = None) -> None:
     runs = []
     for nx in args.nx:
         for v in args.variants:
-            r = run_edacsph(nx, v, args.tf, args.sample)
+            r = run_edacsph(nx, v, args.tf, args.sample, args.adaptive_dt)
             print(
                 f"nx={nx} {v}: {r['status']} pen={r['penetration_dx']:.3f} dx "
                 f"through={r['through']} front={[round(z, 3) for z in r['front']]} "

@@ -294,7 +294,9 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "most at once). Front Z/W at T = t sqrt(2g/W) = 1, 1.5, 2, 2.5 beside the experiments "
         "and PySPH's EDAC dam break; p peak: the right wall's pressure at y = 0.2 H over rho0 g H "
         "(largest sample, every 0.005 s); dt ratio: the smallest ratio over the run of "
-        "min(0.25 h/(c0 + |u|max), 0.25 sqrt(h/|a|max)) to the fixed step.",
+        "min(0.25 h/(c0 + |u|max), 0.25 sqrt(h/|a|max)) to the fixed step; a variant run "
+        "with adaptive-dt takes that step where it is the shorter, and its least step over the "
+        "fixed one is dt min.",
         [
             ("code", "code"),
             ("nx", "nx"),
@@ -309,6 +311,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("Z@T2.5", "T=2.5"),
             ("p_peak", "p peak"),
             ("dt_ratio", "dt ratio"),
+            ("dt_min_ratio", "dt min"),
             ("wall_s", "wall s"),
         ],
     ),
