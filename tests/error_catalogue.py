@@ -107,6 +107,14 @@ def _sim(scene_fn=_tg, scheme="edac-tv", **kw):
     return lambda tmp: edacsph.Simulation(scene_fn(), scheme, **kw)
 
 
+def _thrown_up():
+    """The coarse dam break's column thrown upwards at 12 m/s under 0.5 m of headroom."""
+    dam = cases.get("dam_break")
+    scene = dam.make(nx=10, headroom=0.5)
+    scene.fluid["v"][:] = 12.0
+    return edacsph.Simulation(scene, "edac", tf=1.0, **dam.scheme_options("edac"))
+
+
 def _full_disk(tmp):
     import edacsph.io.hdf5 as h
 
@@ -973,6 +981,14 @@ CATALOGUE: list[Entry] = [
         _sim(adaptive_dt="yes"),
         ValueError,
         "adaptive_dt must be True or False",
+    ),
+    E(
+        "run-splash-top",
+        "Simulation",
+        "a free surface's fluid thrown out through the top of the box",
+        lambda t: _thrown_up().run(),
+        edacsph.BlowUpError,
+        "a splash flew out through the top of the domain",
     ),
     E(
         "run-maxsteps",

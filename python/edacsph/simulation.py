@@ -982,8 +982,22 @@ class Simulation:
                 raise BlowUpError(
                     f"blow-up at step {self.step_count}, t = {self.t:.6g}: fluid particle {i} "
                     f"escaped the domain along {ax} ({x[i]:.6g} not in [{sc.lo[a]:.6g}, "
-                    f"{sc.hi[a]:.6g}])"
+                    f"{sc.hi[a]:.6g}])" + self._over_the_top()
                 )
+
+    def _over_the_top(self) -> str:
+        """What to do when a free surface's splash flew out through the top of the box (up is
+        the last axis): a hint for the blow-up message, else nothing."""
+        sc = self.scene
+        up = sc.dim - 1
+        if not sc.params.get("free_surface") or sc.periodic[up]:
+            return ""
+        if not np.any(np.asarray(sc.fluid["xyz"[up]]) > sc.hi[up]):
+            return ""
+        return (
+            f"; a splash flew out through the top of the domain ({'xyz'[up]} = {sc.hi[up]:g}): "
+            "give the scene more room above its walls (the case's headroom)"
+        )
 
     def run(self) -> RunInfo:
         """Advance to ``tf`` (or ``max_steps``); returns timing and the snapshots written.
@@ -1050,6 +1064,7 @@ class Simulation:
                 except ValueError as exc:  # the core refused the state mid-step (NaN, escape)
                     raise BlowUpError(
                         f"blow-up at step {self.step_count + 1}, t = {self.t + dt:.6g}: fluid {exc}"
+                        + self._over_the_top()
                     ) from None
                 self.step_count += 1
                 steps_done += 1

@@ -64,7 +64,14 @@ class DamBreak(Case):
         ),
         Param("g", float, 9.81, "m/s^2", "gravity", "(0, inf)"),
         Param("rho0", float, 1000.0, "kg/m^3", "density", "(0, inf)"),
-        Param("headroom", float, 4.0, "m", "domain height above the tank walls", "(0, inf)"),
+        Param(
+            "headroom",
+            float,
+            12.0,
+            "m",
+            "domain height above the tank walls (room for the jet up the right wall)",
+            "(0, inf)",
+        ),
     )
     walls = True
     default_scheme = "edac"
@@ -82,7 +89,9 @@ class DamBreak(Case):
     reference_note = "surge front vs Koshizuka & Oka (1996) and Martin & Moyce (1952)"
 
     def build(self, p: SimpleNamespace) -> Scene:
-        """The domain extends ``headroom`` above the tank so that splashes stay inside it."""
+        """The domain extends ``headroom`` above the tank so that splashes stay inside it: the
+        jet running up the right wall after the impact sheds tips, the finer the faster, that
+        rise v^2/2g above it (the dam_break_walls benchmark records the largest speed)."""
         W, H, tank, g, rho0, layers = p.W, p.H, p.tank, p.g, p.rho0, p.layers
         if W >= tank:
             raise ValueError(f"the column (W = {W}) must be narrower than the tank ({tank})")
