@@ -107,11 +107,12 @@ def _sim(scene_fn=_tg, scheme="edac-tv", **kw):
     return lambda tmp: edacsph.Simulation(scene_fn(), scheme, **kw)
 
 
-def _thrown_up():
-    """The coarse dam break's column thrown upwards at 12 m/s under 0.5 m of headroom."""
+def _thrown_up(u=0.0, v=12.0, headroom=0.5):
+    """The coarse dam break's column thrown with velocity (u, v) under that headroom."""
     dam = cases.get("dam_break")
-    scene = dam.make(nx=10, headroom=0.5)
-    scene.fluid["v"][:] = 12.0
+    scene = dam.make(nx=10, headroom=headroom)
+    scene.fluid["u"][:] = u
+    scene.fluid["v"][:] = v
     return edacsph.Simulation(scene, "edac", tf=1.0, **dam.scheme_options("edac"))
 
 
@@ -988,7 +989,15 @@ CATALOGUE: list[Entry] = [
         "a free surface's fluid thrown out through the top of the box",
         lambda t: _thrown_up().run(),
         edacsph.BlowUpError,
-        "a splash flew out through the top of the domain",
+        "a splash left the domain above its walls \\(through the top\\)",
+    ),
+    E(
+        "run-splash-side",
+        "Simulation",
+        "a free surface's fluid thrown sideways over the walls and out of the box",
+        lambda t: _thrown_up(u=6.0, v=10.0, headroom=12.0).run(),
+        edacsph.BlowUpError,
+        "a splash left the domain above its walls \\(along x\\)",
     ),
     E(
         "run-maxsteps",

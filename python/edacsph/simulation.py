@@ -986,17 +986,40 @@ class Simulation:
                 )
 
     def _over_the_top(self) -> str:
-        """What to do when a free surface's splash flew out through the top of the box (up is
-        the last axis): a hint for the blow-up message, else nothing."""
+        """What to do when a free surface's splash left the box above its walls (up is the
+        last axis: through the top, or sideways over the walls): a hint for the blow-up
+        message, else nothing."""
         sc = self.scene
         up = sc.dim - 1
         if not sc.params.get("free_surface") or sc.periodic[up]:
             return ""
-        if not np.any(np.asarray(sc.fluid["xyz"[up]]) > sc.hi[up]):
+        f = sc.fluid
+        out = np.zeros(len(f), dtype=bool)
+        for a in range(sc.dim):
+            if not sc.periodic[a]:
+                x = np.asarray(f["xyz"[a]])
+                out |= (x < sc.lo[a]) | (x > sc.hi[a])
+        z = np.asarray(f["xyz"[up]])
+        top = (
+            sc.wall[("x", "y", "z")[up]].max() if sc.wall is not None and len(sc.wall) else -np.inf
+        )
+        over = out & (z > top)
+        if not over.any():
             return ""
+        i = int(np.argmax(over))
+        axes = [
+            "xyz"[a]
+            for a in range(sc.dim)
+            if not sc.periodic[a] and not (sc.lo[a] <= f["xyz"[a]][i] <= sc.hi[a])
+        ]
+        if axes == ["xyz"[up]]:
+            return (
+                "; a splash left the domain above its walls (through the top): give the scene "
+                "more room above them (a dam break: its headroom)"
+            )
         return (
-            f"; a splash flew out through the top of the domain ({'xyz'[up]} = {sc.hi[up]:g}): "
-            "give the scene more room above its walls (the case's headroom)"
+            f"; a splash left the domain above its walls (along {', '.join(axes)}): give the "
+            "scene room beside them, or taller walls"
         )
 
     def run(self) -> RunInfo:
