@@ -84,7 +84,9 @@ def table(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
             tv = [
                 (q["run_cpu"], q["errors"][m])
                 for q in runs
-                if q["case"] == r["case"] and q["scheme"] == "edac-tv" and q["t"] == r["t"]
+                if q["case"] == r["case"]
+                and q["scheme"] == "edac-tv"
+                and math.isclose(q["t"], r["t"], rel_tol=1e-9)  # runs stop within 1e-12 of tf
             ]
             c, how = cost_at(tv, row["error"])
             row["tv_cpu_same_error"] = c
