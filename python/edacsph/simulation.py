@@ -994,24 +994,14 @@ class Simulation:
         if not sc.params.get("free_surface") or sc.periodic[up]:
             return ""
         f = sc.fluid
-        out = np.zeros(len(f), dtype=bool)
-        for a in range(sc.dim):
-            if not sc.periodic[a]:
-                x = np.asarray(f["xyz"[a]])
-                out |= (x < sc.lo[a]) | (x > sc.hi[a])
-        z = np.asarray(f["xyz"[up]])
-        top = (
-            sc.wall[("x", "y", "z")[up]].max() if sc.wall is not None and len(sc.wall) else -np.inf
-        )
-        over = out & (z > top)
+        bounded = [a for a in range(sc.dim) if not sc.periodic[a]]
+        past = {a: (f["xyz"[a]] < sc.lo[a]) | (f["xyz"[a]] > sc.hi[a]) for a in bounded}
+        top = sc.wall["xyz"[up]].max() if sc.wall is not None and len(sc.wall) else -np.inf
+        over = np.logical_or.reduce(list(past.values())) & (f["xyz"[up]] > top)
         if not over.any():
             return ""
         i = int(np.argmax(over))
-        axes = [
-            "xyz"[a]
-            for a in range(sc.dim)
-            if not sc.periodic[a] and not (sc.lo[a] <= f["xyz"[a]][i] <= sc.hi[a])
-        ]
+        axes = ["xyz"[a] for a in bounded if past[a][i]]
         if axes == ["xyz"[up]]:
             return (
                 "; a splash left the domain above its walls (through the top): give the scene "
