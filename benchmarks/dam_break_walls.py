@@ -7,7 +7,8 @@ with and without artificial viscosity). Every step it measures
 
   penetration   the largest distance of a fluid particle centre past a wall surface (x = 0 and
                 x = tank below the tank's top, y = 0), over dx; ``through``: how many particles
-                ever were beyond the wall layers (or left the tank through a wall);
+                ever were beyond the wall layers (or left the tank through a wall) without
+                having been above the walls' top (a splash over a wall falls outside it);
 and every ``--sample`` seconds
   front         Z/W = (max x + dx/2)/W against T = t sqrt(2 g/W), reported at T = 1, 1.5, 2, 2.5
                 beside Koshizuka & Oka (1996) and Martin & Moyce (1952) (edacsph/data);
@@ -19,11 +20,13 @@ With ``--pysph-dir DIR`` (output folders of ``/usr/bin/python3 -m pysph.examples
 layer) PySPH's front and right-wall pressure at the same points come beside them.
 
     python benchmarks/dam_break_walls.py [--nx 20 40] [--variants impact impact-noav clip]
-        [--tf 2.5] [--adaptive-dt] [--pysph-dir nx20=/tmp/db20 ...] [--json out.json] [--record]
+        [--tf 2.5] [--adaptive-dt] [--remove-escaped] [--pysph-dir nx20=/tmp/db20 ...] [--json out.json] [--record]
 
 With ``--adaptive-dt`` every run takes steps that follow the flow (``Simulation(adaptive_dt=
 True)``, never longer than the fixed step); its variant is named with `` adaptive-dt`` and
-``dt_min_ratio`` is its least step over the fixed one.
+``dt_min_ratio`` is its least step over the fixed one. With ``--remove-escaped`` fluid that
+leaves the box is removed (``Simulation(escaped="remove")``); its variant is named with
+`` remove-escaped`` and ``escaped`` counts the particles removed.
 
 ``--json`` writes a benchmark record (``record.py``); ``--record`` files it under
 benchmarks/results/ as well. Runs are one thread each, in this process, one after another.
@@ -72,6 +75,7 @@ class WallMonitor:
         self.every_sample = every_sample
         self.pen = 0.0
         self.through: set[int] = set()
+        self.over: set[int] = set()  # ids that were above the walls' top layer
         self.T: list[float] = []
         self.Z: list[float] = []
         self.p: list[float] = []
@@ -103,6 +107,8 @@ class WallMonitor:
         f = sim.scene.fluid
         self.dt_ratio = min(self.dt_ratio, self.adaptive_dt(sim) / sim.dt)
         x, y = f.x, f.y
+        ids_all = f["id"] if "id" in f.properties else np.arange(len(f))
+        self.over.update(int(i) for i in ids_all[y > self.tank - 0.5 * self.dx])
         inside = y < self.tank
         past = np.maximum(np.where(inside, np.maximum(-x, x - self.tank), -np.inf), -y)
         self.pen = max(self.pen, float(past.max()) / self.dx)
@@ -110,8 +116,7 @@ class WallMonitor:
         out = np.nonzero(past > deep)[0]
         if len(out):
             # particle ids change with re-sorting: count by the original id when there is one
-            ids = f["id"][out] if "id" in f.properties else out
-            self.through.update(int(i) for i in ids)
+            self.through.update(int(i) for i in ids_all[out] if int(i) not in self.over)
         if sim.step_count % self.every_sample == 0:
             self.T.append(sim.t * self.factor)
             self.Z.append(float((x.max() + 0.5 * self.dx) / self.W))
@@ -130,7 +135,12 @@ def fronts_at(T: list[float], Z: list[float], at: tuple[float, ...] = FRONT_T) -
 
 
 def run_edacsph(
-    nx: int, variant: str, tf: float, sample: float, adaptive_dt: bool = False
+    nx: int,
+    variant: str,
+    tf: float,
+    sample: float,
+    adaptive_dt: bool = False,
+    remove_escaped: bool = False,
 ) -> dict[str, Any]:
     import edacsph
     from edacsph import cases
@@ -142,7 +152,14 @@ def run_edacsph(
     scene.fluid.add_property("id", np.arange(len(scene.fluid), dtype=float))
     mon = WallMonitor(scene, sch.wall_layers(2), 1)
     sim = edacsph.Simulation(
-        scene, sch, tf=tf, threads=1, checkpoint_every=0, writers=[mon], adaptive_dt=adaptive_dt
+        scene,
+        sch,
+        tf=tf,
+        threads=1,
+        checkpoint_every=0,
+        writers=[mon],
+        adaptive_dt=adaptive_dt,
+        escaped="remove" if remove_escaped else "stop",
     )
     mon.every_sample = max(1, int(round(sample / sim.dt)))  # the step is known now
     status = "ok"
@@ -154,7 +171,9 @@ def run_edacsph(
     wall = time.perf_counter() - t0
     return dict(
         nx=nx,
-        variant=variant + (" adaptive-dt" if adaptive_dt else ""),
+        variant=variant
+        + (" adaptive-dt" if adaptive_dt else "")
+        + (" remove-escaped" if remove_escaped else ""),
         options=VARIANTS[variant],
         status=status,
         t=sim.t,
@@ -164,6 +183,7 @@ def run_edacsph(
         wall_s=round(wall, 1),
         penetration_dx=round(mon.pen, 4),
         through=len(mon.through),
+        escaped=(sim.mass_balance() or {}).get("n_escaped", 0),
         front=fronts_at(mon.T, mon.Z),
         dt_adaptive_over_fixed=round(mon.dt_ratio, 4),
         umax=round(mon.umax, 3),
@@ -235,6 +255,7 @@ def table(runs: list[dict[str, Any]], pysph: dict[str, dict[str, Any]]) -> list[
             t=round(r["t"], 4),
             penetration_dx=r["penetration_dx"],
             through=r["through"],
+            escaped=r.get("escaped", 0),
             p_peak=round(max(r["series"]["p"]), 3) if r["series"]["p"] else math.nan,
             dt_ratio=r["dt_adaptive_over_fixed"],
             dt_min_ratio=round(r["dt_min"] / r["dt"], 4) if "dt_min" in r else None,
@@ -270,6 +291,11 @@ def main(argv: list[str] | None = None) -> None:
         action="store_true",
         help="steps that follow the flow (Simulation(adaptive_dt))",
     )
+    ap.add_argument(
+        "--remove-escaped",
+        action="store_true",
+        help="remove fluid that leaves the box (Simulation(escaped='remove'))",
+    )
     ap.add_argument("--pysph-dir", nargs="*", default=[], help="LABEL=DIR of PySPH's outputs")
     ap.add_argument("--pysph", default="/usr/bin/python3", help="the Python that has PySPH")
     ap.add_argument("--json", help="write the record here")
@@ -279,10 +305,10 @@ def main(argv: list[str] | None = None) -> None:
     runs = []
     for nx in args.nx:
         for v in args.variants:
-            r = run_edacsph(nx, v, args.tf, args.sample, args.adaptive_dt)
+            r = run_edacsph(nx, v, args.tf, args.sample, args.adaptive_dt, args.remove_escaped)
             print(
                 f"nx={nx} {v}: {r['status']} pen={r['penetration_dx']:.3f} dx "
-                f"through={r['through']} front={[round(z, 3) for z in r['front']]} "
+                f"through={r['through']} escaped={r['escaped']} front={[round(z, 3) for z in r['front']]} "
                 f"({r['wall_s']} s)",
                 flush=True,
             )

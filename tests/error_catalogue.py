@@ -984,6 +984,22 @@ CATALOGUE: list[Entry] = [
         "adaptive_dt must be True or False",
     ),
     E(
+        "run-escaped",
+        "Simulation",
+        "escaped = 'drop'",
+        _sim(escaped="drop"),
+        ValueError,
+        "escaped must be one of stop, remove",
+    ),
+    E(
+        "run-escaped-confined",
+        "Simulation",
+        "escaped = 'remove' on a scene without a free surface",
+        _sim(scene_fn=lambda: _tg(nx=8), escaped="remove"),
+        ValueError,
+        "has no free surface",
+    ),
+    E(
         "run-splash-top",
         "Simulation",
         "a free surface's fluid thrown out through the top of the box",

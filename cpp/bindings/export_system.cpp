@@ -178,6 +178,26 @@ void export_system(py::module_& m, const char* name) {
           "and removing them: the lists are void until the next update_neighbors). Returns the masses "
           "created and removed.")
       .def(
+          "remove_fluid",
+          [](S& s, py::array_t<bool, py::array::c_style | py::array::forcecast> mask) {
+            const std::size_t n = s.fluid().size();
+            if (mask.ndim() != 1 || static_cast<std::size_t>(mask.shape(0)) != n)
+              throw InputError("remove_fluid: the mask must hold one entry per fluid particle (" + std::to_string(n) +
+                               ")");
+            const bool* out = mask.data();
+            std::vector<std::int64_t> rows;
+            rows.reserve(n);
+            for (std::size_t i = 0; i < n; ++i)
+              if (!out[i]) rows.push_back(static_cast<std::int64_t>(i));
+            if (rows.size() == n) return std::size_t{0};
+            if (rows.empty()) throw InputError("remove_fluid: the mask removes every fluid particle");
+            s.replace_fluid_rows(rows.data(), rows.size());
+            return n - rows.size();
+          },
+          py::arg("mask"),
+          "Remove the fluid particles where mask is True, the others keeping their order (the lists are "
+          "void until the next update_neighbors). Returns the count removed.")
+      .def(
           "zero_buffer_rates", [](S& s, const OpenParams& P) { zero_buffer_rates(s, P); }, py::arg("params"), release(),
           "Set the carried rates of inlet and outlet particles to zero (after each evaluation).")
       .def_property_readonly("fluid_changed", &S::fluid_changed,

@@ -81,6 +81,15 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
         "longer than --dt or the stable step)",
     )
     run.add_argument(
+        "--remove-escaped",
+        dest="escaped",
+        action="store_const",
+        const="remove",
+        help="remove fluid that leaves the box above the walls of a free-surface case (a "
+        "splash out of the tank) instead of stopping, and count it in mass_balance.csv; may be "
+        "given at a restart",
+    )
+    run.add_argument(
         "--skin",
         type=_nonneg_float,
         help="keep the neighbour lists over steps with this skin, a fraction of h (default 0: "
@@ -204,6 +213,7 @@ def _run(args: argparse.Namespace) -> int:
         tf=tf,
         dt=args.dt,
         adaptive_dt=args.adaptive_dt,
+        escaped=args.escaped or "stop",
         skin=args.skin,
         output_dir=outdir,
         pfreq=args.pfreq,
@@ -363,6 +373,7 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
         args.restart_file,
         tf=tf,
         output_dir=outdir,
+        **({"escaped": args.escaped} if args.escaped else {}),
         pfreq=args.pfreq,
         max_steps=args.max_steps,
         threads=args.threads,
@@ -386,12 +397,14 @@ def _restart(args: argparse.Namespace, case: Any) -> int:
 
 
 def _say_mass_balance(info: Any) -> None:
-    """The log line of a run with inlets and outlets: mass in, out and held."""
+    """The log line of a run with inlets and outlets, or escaped fluid removed: mass in, out
+    (escaped) and held."""
     mb = info.mass_balance
     if mb:
+        esc = f", escaped {mb['mass_escaped']:.6g} ({mb['n_escaped']})" if "n_escaped" in mb else ""
         print(
             f"edacsph: mass balance: in {mb['mass_in']:.6g} ({mb['n_in']} particles), out "
-            f"{mb['mass_out']:.6g} ({mb['n_out']}), held {mb['mass_held']:.6g} (start "
+            f"{mb['mass_out']:.6g} ({mb['n_out']}){esc}, held {mb['mass_held']:.6g} (start "
             f"{mb['mass_held0']:.6g}), imbalance {mb['imbalance']:g} (mass_balance.csv)"
         )
 

@@ -290,8 +290,9 @@ def exact_sum(values: Any) -> Fraction:
 
 @dataclass
 class MassBalance:
-    """Particles and mass that entered and left a run with open boundaries, in exact arithmetic
-    (``held - held0 == created - removed`` holds exactly)."""
+    """Particles and mass that entered and left a run with open boundaries (or escaped the box:
+    ``Simulation(escaped="remove")``), in exact arithmetic (``held - held0 == created - removed
+    - escaped`` holds exactly)."""
 
     held0: Fraction = Fraction(0)
     created: Fraction = Fraction(0)
@@ -299,6 +300,8 @@ class MassBalance:
     n_held0: int = 0
     n_created: int = 0
     n_removed: int = 0
+    escaped: Fraction = Fraction(0)
+    n_escaped: int = 0
 
     def add(self, created: np.ndarray, removed: np.ndarray) -> None:
         self.n_created += len(created)
@@ -308,9 +311,13 @@ class MassBalance:
         if len(removed):
             self.removed += exact_sum(removed)
 
+    def add_escaped(self, masses: np.ndarray) -> None:
+        self.n_escaped += len(masses)
+        self.escaped += exact_sum(masses)
+
     def to_json(self) -> str:
         d = asdict(self)
-        for k in ("held0", "created", "removed"):
+        for k in ("held0", "created", "removed", "escaped"):
             d[k] = str(d[k])
         return json.dumps(d, sort_keys=True)
 
@@ -319,18 +326,21 @@ class MassBalance:
         try:
             d = json.loads(text)
             out = cls(**{k: d[k] for k in ("n_held0", "n_created", "n_removed")})
-            for k in ("held0", "created", "removed"):
+            d.setdefault("escaped", "0")  # balances written before escapes were removed
+            out.n_escaped = d.get("n_escaped", 0)
+            for k in ("held0", "created", "removed", "escaped"):
                 setattr(out, k, Fraction(str(d[k])))
-            for k in ("n_held0", "n_created", "n_removed"):
+            for k in ("n_held0", "n_created", "n_removed", "n_escaped"):
                 if not isinstance(getattr(out, k), int) or getattr(out, k) < 0:
                     raise TypeError(f"{k} is not a count")
             return out
         except (ValueError, TypeError, KeyError, ZeroDivisionError) as exc:
             raise ValueError(f"{where}: mass_balance is not a mass balance ({exc})") from None
 
-    def summary(self, held: Fraction, n_held: int) -> dict[str, float]:
-        """Floats for a log or a table: mass in, out, held (now and at the start), and counts."""
-        return dict(
+    def summary(self, held: Fraction, n_held: int, escaped: bool = False) -> dict[str, float]:
+        """Floats for a log or a table: mass in, out, held (now and at the start), and counts;
+        with ``escaped`` also the mass and count removed from the box's outside."""
+        out = dict(
             mass_in=float(self.created),
             mass_out=float(self.removed),
             mass_held=float(held),
@@ -339,9 +349,12 @@ class MassBalance:
             n_out=self.n_removed,
             n_held=n_held,
             n_held0=self.n_held0,
-            # the identity the exchange keeps, in exact arithmetic: 0 unless particles were lost
-            imbalance=float(held - self.held0 - self.created + self.removed),
         )
+        if escaped:
+            out.update(mass_escaped=float(self.escaped), n_escaped=self.n_escaped)
+        # the identity the exchange keeps, in exact arithmetic: 0 unless particles were lost
+        out["imbalance"] = float(held - self.held0 - self.created + self.removed + self.escaped)
+        return out
 
 
 def open_channel(

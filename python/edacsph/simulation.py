@@ -36,7 +36,10 @@ from .progress import Progress
 from .scene import Scene
 
 # Run settings recorded among the derived parameters (``numerics``) beside the scheme's own
-_RUN_KEYS = ("dt", "single_precision_rates", "rate_bits", "skin", "adaptive_dt")
+_RUN_KEYS = ("dt", "single_precision_rates", "rate_bits", "skin", "adaptive_dt", "escaped")
+
+#: what a run does with fluid that leaves its box (``Simulation(escaped=...)``)
+ESCAPED = ("stop", "remove")
 
 #: default neighbour-list skin, a fraction of h (``Simulation(skin=...)``): none. A skin of about
 #: 0.3 h shortens the dam break's step but not Taylor-Green's, and it costs checkpoint size (the
@@ -64,7 +67,8 @@ class RunInfo:
     wall_time: float = 0.0
     snapshots: list[Path] = field(default_factory=list)
     checkpoints: list[Path] = field(default_factory=list)
-    #: with inlets or outlets: mass and particles in, out and held (Simulation.mass_balance)
+    #: with inlets or outlets, or ``escaped="remove"``: mass and particles in, out, escaped and
+    #: held (Simulation.mass_balance)
     mass_balance: dict[str, float] | None = None
 
     @property
@@ -93,6 +97,11 @@ class Simulation:
         speed and acceleration, 0.25 h/(c0 + |u|max) and 0.25 sqrt(h/|a|max) (the stable step
         takes the case's U and |g| for them), from the state and the last evaluation's
         accelerations; never longer than ``dt``. A restart continues with the snapshot's setting
+    escaped : what to do with fluid that leaves the box: ``"stop"`` the run (a blow-up, the
+        default), or, in a free-surface scene, ``"remove"`` it (a splash out of the tank, which
+        would not come back): a particle outside the box, or that would be after one more step
+        ``dt`` at its velocity, is removed after the step and counted in :meth:`mass_balance`
+        (``mass_balance.csv``). A restart continues with the snapshot's setting unless given
     output_dir : write output snapshots there (t = 0, every ``pfreq`` steps, and the end) and
         checkpoints into its ``checkpoints/`` subfolder
     max_steps : stop after this many steps even before ``tf``
@@ -141,6 +150,7 @@ class Simulation:
         tf: float,
         dt: float | None = None,
         adaptive_dt: bool = False,
+        escaped: str = "stop",
         output_dir: str | Path | None = None,
         pfreq: int = 100,
         max_steps: int | None = None,
@@ -215,6 +225,8 @@ class Simulation:
             raise ValueError(f"adaptive_dt must be True or False, got {adaptive_dt!r}")
         self.adaptive_dt = bool(adaptive_dt)
         self.numerics["adaptive_dt"] = self.adaptive_dt
+        self.escaped = self._escaped_of(scene, escaped)
+        self.numerics["escaped"] = self.escaped
         _guard.check_mach(scene, float(self.numerics["c0"]), bool(allow_high_mach))
         # Carried rates optionally rounded to rate_bits significant bits of a float32 (see
         # _round_rates): smaller checkpoints, at the price of another trajectory; the default
@@ -333,6 +345,8 @@ class Simulation:
                 "threads, can)"
             )
         scene, template, settings, snap = cls._from_checkpoint(path, motions)
+        if "escaped" in kwargs:  # may change: neutral until fluid leaves, when "stop" stops
+            settings["escaped"] = kwargs.pop("escaped")
         return cls(
             scene, template, tf=tf, output_dir=output_dir, _restart=snap, **settings, **kwargs
         )
@@ -408,6 +422,8 @@ class Simulation:
             skin=float(numerics.get("skin", 0.0)),
             # snapshots written before adaptive steps took the fixed one
             adaptive_dt=bool(numerics.get("adaptive_dt", False)),
+            # snapshots written before escaped fluid could be removed stopped
+            escaped=str(numerics.get("escaped", "stop")),
         )
         return scene, template, settings, snap
 
@@ -449,6 +465,20 @@ class Simulation:
                 f"is more than half a periodic axis of the box (at most {max(room, 0) / h:.4g} h fits)"
             )
         return skin
+
+    @staticmethod
+    def _escaped_of(scene: Scene, escaped: Any) -> str:
+        """``escaped`` checked: one of ESCAPED; "remove" needs a free surface (fluid that
+        leaves a confined flow went through a wall)."""
+        if not isinstance(escaped, str) or escaped not in ESCAPED:
+            raise ValueError(f"escaped must be one of {', '.join(ESCAPED)}, got {escaped!r}")
+        if escaped == "remove" and not scene.params.get("free_surface"):
+            raise ValueError(
+                f"escaped='remove' takes out fluid that splashes out of a tank; scene "
+                f"{scene.case!r} has no free surface (params free_surface=True), so fluid "
+                "that leaves it went through a wall"
+            )
+        return escaped
 
     def _checkpoint_layout(self) -> dict[str, dict[str, str]]:
         """The scheme's snapshot layout, with the positions of the last list build when the lists
@@ -683,6 +713,15 @@ class Simulation:
         self._open: Any = None
         self._balance: ob.MassBalance | None = None
         if not sc.open_boundaries:
+            if self.escaped == "remove":  # a balance of what escaped
+                if restart is not None and "mass_balance" in restart:
+                    self._balance = ob.MassBalance.from_json(
+                        str(restart["mass_balance"]), "checkpoint"
+                    )
+                else:  # fresh, or a run that stopped on escapes: none has been removed
+                    self._balance = ob.MassBalance(
+                        held0=ob.exact_sum(sc.fluid["m"]), n_held0=len(sc.fluid)
+                    )
             return
         if not self.scheme.open_boundaries:
             raise ValueError(
@@ -726,27 +765,54 @@ class Simulation:
             self._balance.add(created, removed)
             self._layout = self._layout_now()
 
+    def _remove_escaped(self) -> None:
+        """With ``escaped="remove"``: take out the fluid that is outside the box, or would be
+        after one more step at its velocity (the next step's midpoint must find every particle
+        inside), and count it in the mass balance."""
+        if self.escaped != "remove":
+            return
+        sc, f = self.scene, self.scene.fluid
+        out = np.zeros(len(f), dtype=bool)
+        for a in range(sc.dim):
+            if sc.periodic[a]:
+                continue
+            x = np.asarray(f["xyz"[a]])
+            ahead = x + self.dt * np.asarray(f["uvw"[a]])
+            out |= (np.minimum(x, ahead) < sc.lo[a]) | (np.maximum(x, ahead) > sc.hi[a])
+        if not out.any():
+            return
+        if out.all():
+            raise BlowUpError(
+                f"blow-up at step {self.step_count}, t = {self.t:.6g}: every fluid particle "
+                "left the domain"
+            )
+        masses = np.asarray(f["m"])[out].copy()
+        self.system.remove_fluid(out)
+        self._balance.add_escaped(masses)
+        self._layout = self._layout_now()
+
     def mass_balance(self) -> dict[str, float] | None:
-        """Mass (and particles) that entered through the inlets, left through the outlets and
-        is held now and at the start, or None without open boundaries. ``imbalance`` (held -
-        held0 - in + out, in exact arithmetic) is 0 unless particles were lost."""
+        """Mass (and particles) that entered through the inlets, left through the outlets (with
+        ``escaped="remove"``: left the box above the walls) and is held now and at the start, or
+        None without either. ``imbalance`` (held - held0 - in + out (+ escaped), in exact
+        arithmetic) is 0 unless particles were lost."""
         if self._balance is None:
             return None
         from .open_boundary import exact_sum
 
         f = self.scene.fluid
-        return self._balance.summary(exact_sum(f["m"]), len(f))
+        return self._balance.summary(exact_sum(f["m"]), len(f), escaped=self.escaped == "remove")
 
     def _open_attrs(self) -> dict[str, str]:
-        """What a snapshot keeps of the open boundaries: their definition and the balance."""
-        if self._open is None:
-            return {}
-        from .open_boundary import to_json
+        """What a snapshot keeps of the open boundaries (their definition) and the balance."""
+        out: dict[str, str] = {}
+        if self._open is not None:
+            from .open_boundary import to_json
 
-        return dict(
-            open_boundaries=to_json(self.scene.open_boundaries),
-            mass_balance=self._balance.to_json(),
-        )
+            out["open_boundaries"] = to_json(self.scene.open_boundaries)
+        if self._balance is not None:
+            out["mass_balance"] = self._balance.to_json()
+        return out
 
     def _snapshot_layout(self) -> dict[str, dict[str, str]]:
         """The scheme's snapshot layout, with the open boundaries' state (zone tags, running
@@ -1005,11 +1071,13 @@ class Simulation:
         if axes == ["xyz"[up]]:
             return (
                 "; a splash left the domain above its walls (through the top): give the scene "
-                "more room above them (a dam break: its headroom)"
+                "more room above them (a dam break: its headroom), or remove such fluid "
+                "(escaped='remove', CLI --remove-escaped)"
             )
         return (
             f"; a splash left the domain above its walls (along {', '.join(axes)}): give the "
-            "scene room beside them, or taller walls"
+            "scene room beside them or taller walls, or remove such fluid (escaped='remove', "
+            "CLI --remove-escaped)"
         )
 
     def run(self) -> RunInfo:
@@ -1060,6 +1128,8 @@ class Simulation:
         progress = Progress(self.t, self.tf, n, quiet=self.quiet)
         stop: list[str] = []
         bounds = self._bounds()  # fixed for the run: found once
+        # what a run that stopped would have left about to escape (a restart with "remove")
+        self._remove_escaped()
         restore = _install_stop_handlers(stop)
         try:
             while self.t < self.tf * (1 - 1e-12):
@@ -1083,6 +1153,7 @@ class Simulation:
                 steps_done += 1
                 self.t = self.t + dt
                 self._after_step(dt, captured)
+                self._remove_escaped()
                 self._check(bounds)
                 self._call_writers()
                 if self.step_count % self.pfreq == 0:
