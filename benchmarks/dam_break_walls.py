@@ -90,12 +90,14 @@ class WallMonitor:
         """min(0.25 h/(c0 + |u|max), 0.25 sqrt(h/|a|max)): the step a time step following the
         largest speed and acceleration would take now (the fixed one uses U for |u|max and g
         for |a|max)."""
+        from edacsph.schemes.base import step_bound
+
         f, h, c0 = sim.scene.fluid, sim.params["h"], sim.params["c0"]
         u2 = f.u**2 + f.v**2
         a2 = f["au"] ** 2 + f["av"] ** 2
         umax, amax = float(np.sqrt(u2.max())), float(np.sqrt(a2.max()))
         self.umax, self.amax = max(self.umax, umax), max(self.amax, amax)
-        return min(0.25 * h / (c0 + umax), 0.25 * math.sqrt(h / max(amax, 1e-300)))
+        return step_bound(h, c0, umax, amax)
 
     def attach(self, sim: Any) -> None:
         pass

@@ -34,6 +34,7 @@ from .io.rundir import RunDir
 from .io.xdmf import XdmfIndex, snapshot_entry
 from .progress import Progress
 from .scene import Scene
+from .schemes.base import step_bound
 
 # Run settings recorded among the derived parameters (``numerics``) beside the scheme's own
 _RUN_KEYS = ("dt", "single_precision_rates", "rate_bits", "skin", "adaptive_dt", "escaped")
@@ -1113,11 +1114,9 @@ class Simulation:
         for k in range(1, dim):
             u2 += np.asarray(f["uvw"[k]]) ** 2
             a2 += np.asarray(f[("au", "av", "aw")[k]]) ** 2
-        dt = min(self.dt, 0.25 * h / (c0 + math.sqrt(float(u2.max()))))
-        amax = math.sqrt(float(a2.max()))
-        if amax > 0.0:  # none before the first evaluation
-            dt = min(dt, 0.25 * math.sqrt(h / amax))
-        return dt
+        # no acceleration bound before the first evaluation (all zero)
+        umax, amax = math.sqrt(float(u2.max())), math.sqrt(float(a2.max()))
+        return min(self.dt, step_bound(h, c0, umax, amax))
 
     def _run(self) -> RunInfo:
         n = len(self.scene.fluid)

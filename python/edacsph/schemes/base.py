@@ -50,6 +50,18 @@ ETA = Option(
 COMMON = (KERNEL, HDX, C0, C0_FACTOR, ETA)
 
 
+def step_bound(h: float, c0: float, speed: float, accel: float, nu: float = 0.0) -> float:
+    """min(0.25 h/(c0 + speed), 0.125 h^2/nu, 0.25 sqrt(h/accel)): the CFL, viscous and
+    body-force bounds of a time step (the last two where nu, accel > 0). The stable step takes
+    the case's U and |g| for speed and accel; an adaptive one the fluid's largest now."""
+    dt = 0.25 * h / (c0 + speed)
+    if nu > 0:
+        dt = min(dt, 0.125 * h * h / nu)
+    if accel > 0:
+        dt = min(dt, 0.25 * math.sqrt(h / accel))
+    return dt
+
+
 class _SchemeMeta(ABCMeta):
     """Builds a scheme from its checked options: old spellings mapped to the current names, every
     value checked against the option's metadata (one ValueError naming scheme, option and value),
@@ -217,15 +229,9 @@ class Scheme(metaclass=_SchemeMeta):
         return self.p
 
     def stable_dt(self, scene: Any) -> float:
-        """min(0.25 h/(c0 + U), 0.125 h^2/nu, 0.25 sqrt(h/|g|)) (CFL, viscous, body force)."""
-        h, c0 = self.p["h"], self.p["c0"]
-        dt = 0.25 * h / (c0 + scene.params["U"])
-        if self.p["nu"] > 0:
-            dt = min(dt, 0.125 * h * h / self.p["nu"])
+        """:func:`step_bound` with the case's U and |g| (CFL, viscous, body force)."""
         gmag = math.sqrt(sum(v * v for v in self.p["g"]))
-        if gmag > 0:
-            dt = min(dt, 0.25 * math.sqrt(h / gmag))
-        return dt
+        return step_bound(self.p["h"], self.p["c0"], scene.params["U"], gmag, self.p["nu"])
 
     def init_state(self, scene: Any) -> None:
         """Set scheme state that a fresh run starts from (e.g. transport velocity = velocity)."""
