@@ -228,7 +228,6 @@ class Simulation:
         self.numerics["adaptive_dt"] = self.adaptive_dt
         self.escaped = self._escaped_of(scene, escaped)
         self.numerics["escaped"] = self.escaped
-        _guard.check_mach(scene, float(self.numerics["c0"]), bool(allow_high_mach))
         # Carried rates optionally rounded to rate_bits significant bits of a float32 (see
         # _round_rates): smaller checkpoints, at the price of another trajectory; the default
         # keeps them in float64.
@@ -264,6 +263,8 @@ class Simulation:
             for b in self._moving:
                 if isinstance(b.motion, Motion):
                     place_prescribed(scene.wall, b, 0.0, scene.dim)
+        # with the walls' speeds where the run starts: prescribed bodies are placed by now
+        _guard.check_mach(scene, float(self.numerics["c0"]), bool(allow_high_mach))
         self._setup_open_boundaries(_restart)
         if self.output_fields is not None:
             known = set().union(*(pa.properties for pa in scene.arrays().values()))

@@ -426,3 +426,27 @@ def test_walls_carry_the_weight_of_a_closed_box_under_the_edac_schemes(scheme):
         assert np.allclose(
             tab[f"wall_fp{c}"] + tab[f"wall_fv{c}"], tab[f"wall_f{c}"], rtol=0, atol=1e-12
         )
+
+
+def test_the_mach_check_sees_a_prescribed_body_at_its_start(tmp_path):
+    """A paddle that moves at 0.5 c0 from t = 0 is refused at the start, as at a restart (the
+    walls' speeds are taken once the bodies are placed); allowed, it runs and restarts."""
+
+    def scene():
+        s = tank()
+        paddle = box_array((0.3, 0.55), (0.5, 0.65), 0.05, name="paddle")
+        s.add_body("paddle", paddle, motion=Motion(translation=lambda t: (fast * t, 0.0)))
+        return s
+
+    c0 = Simulation(tank(), "edac", tf=0.01).numerics["c0"]
+    fast = 0.5 * c0
+    with pytest.raises(ValueError, match=r"Mach = 0\.5"):
+        Simulation(scene(), "edac", tf=0.01)
+    with pytest.warns(RuntimeWarning, match="Mach"):
+        sim = Simulation(
+            scene(), "edac", tf=0.01, max_steps=2, allow_high_mach=True, output_dir=tmp_path
+        )
+    sim.run()
+    motions = {"paddle": Motion(translation=lambda t: (fast * t, 0.0))}
+    with pytest.raises(ValueError, match=r"Mach = 0\.5"):
+        Simulation.restart(sim.info.checkpoints[-1], tf=0.01, motions=motions)
