@@ -909,7 +909,7 @@ CATALOGUE: list[Entry] = [
         "bodies",
         "a prescribed motion that carries the body out of the box",
         lambda t: edacsph.Simulation(
-            _tank_body("box", _block(), motion=edacsph.Motion(lambda t: (0.0, 40.0 * t))),
+            _tank_body("box", _block(), motion=edacsph.Motion(lambda t: (0.0, 2.5 * t))),
             "edac",
             tf=0.5,
         ).run(),

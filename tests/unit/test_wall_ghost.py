@@ -134,7 +134,7 @@ def test_a_turning_body_turns_its_offsets(scheme):
     fixed = np.ones(len(w), bool)
     fixed[sl] = False
     np.testing.assert_array_equal(now[fixed], start[fixed])
-    scene = _channel_with_plate(Motion(translation=lambda t: [0.01 * t, 0.0]))
+    scene = _channel_with_plate(Motion(translation=lambda t: [1e-4 * t, 0.0]))
     edacsph.Simulation(scene, scheme, tf=0.0, ghost_velocity="linear")
     assert "dwx0" not in scene.wall
 
