@@ -330,9 +330,12 @@ def _pysph_seconds_per_step(
     share of the machine's CPU time stolen during the whole run (set-up included)."""
     steps = max(50, int(work / (nx * nx)))
     peer = dict(example="taylor_green", scheme="edac")
+    # edacsph's stable step at h = dx = 1/nx, c0 = 10 U, U = 1 (capped at 1e-4): a longer one
+    # blows PySPH's run up from nx = 400 on, and the scattered particles change its search cost
+    dt = min(1e-4, 0.25 / nx / 11.0)
     with tempfile.TemporaryDirectory(prefix="edacsph-pysph-") as d:
         # threads=2 in the command selects PySPH's --openmp build; OMP_NUM_THREADS sets the count
-        cmd = suite.pysph_command(python, dict(nx=nx, dt=1e-4), peer, 1e9, 2, d, max_steps=steps)
+        cmd = suite.pysph_command(python, dict(nx=nx, dt=dt), peer, 1e9, 2, d, max_steps=steps)
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
         st0, wall0 = host_steal_seconds(), time.perf_counter()
         r = subprocess.run(cmd, capture_output=True, text=True, env=env)

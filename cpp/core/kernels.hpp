@@ -17,9 +17,11 @@ constexpr double kPi = 3.14159265358979323846;
 // The profiles are written without data-dependent branches: each piece of a spline is clamped at
 // zero with max(0, .) (a clamped piece contributes an exact zero, so the sum is rounded exactly as
 // the piecewise form) and the support is applied with one final select, so that a pair loop over
-// many neighbours vectorises. The values are bitwise those of the piecewise definitions.
+// many neighbours vectorises. The values are bitwise those of the piecewise definitions. Every
+// function is forced inline: in a long rate function GCC may otherwise call one from the pair
+// loop, which then runs scalar.
 namespace detail {
-inline double pos(double x) { return x > 0.0 ? x : 0.0; }
+EDACSPH_INLINE inline double pos(double x) { return x > 0.0 ? x : 0.0; }
 }  // namespace detail
 
 // Cubic B-spline (Monaghan & Lattanzio 1985), support 2h.
@@ -27,13 +29,13 @@ struct CubicSpline {
   static constexpr const char* name = "cubic";
   static constexpr double q_max = 2.0;
   static constexpr double sigma(int dim) { return dim == 2 ? 10.0 / (7.0 * kPi) : 1.0 / kPi; }
-  static double w(double q) {
+  EDACSPH_INLINE static double w(double q) {
     const double t = detail::pos(2.0 - q);
     const double outer = 0.25 * t * t * t;                     // 1 <= q < 2 (zero beyond)
     const double inner = 1.0 - 1.5 * q * q * (1.0 - 0.5 * q);  // q < 1
     return q < 1.0 ? inner : outer;
   }
-  static double dwdq(double q) {
+  EDACSPH_INLINE static double dwdq(double q) {
     const double t = detail::pos(2.0 - q);
     const double outer = -0.75 * t * t;
     const double inner = q * (-3.0 + 2.25 * q);
@@ -46,7 +48,7 @@ struct QuinticSpline {
   static constexpr const char* name = "quintic";
   static constexpr double q_max = 3.0;
   static constexpr double sigma(int dim) { return dim == 2 ? 7.0 / (478.0 * kPi) : 1.0 / (120.0 * kPi); }
-  static double w(double q) {
+  EDACSPH_INLINE static double w(double q) {
     const double a = detail::pos(3.0 - q), b = detail::pos(2.0 - q), c = detail::pos(1.0 - q);
     const double a2 = a * a, b2 = b * b, c2 = c * c;
     double s = a2 * a2 * a;
@@ -54,7 +56,7 @@ struct QuinticSpline {
     s += 15.0 * c2 * c2 * c;
     return s;
   }
-  static double dwdq(double q) {
+  EDACSPH_INLINE static double dwdq(double q) {
     const double a = detail::pos(3.0 - q), b = detail::pos(2.0 - q), c = detail::pos(1.0 - q);
     const double a2 = a * a, b2 = b * b, c2 = c * c;
     double s = -5.0 * a2 * a2;
@@ -70,12 +72,12 @@ struct WendlandC2 {
   static constexpr const char* name = "wendland2";
   static constexpr double q_max = 2.0;
   static constexpr double sigma(int dim) { return dim == 2 ? 7.0 / (4.0 * kPi) : 21.0 / (16.0 * kPi); }
-  static double w(double q) {
+  EDACSPH_INLINE static double w(double q) {
     const double t = detail::pos(1.0 - 0.5 * q), t2 = t * t;
     const double s = t2 * t2 * (2.0 * q + 1.0);
     return q < 2.0 ? s : 0.0;
   }
-  static double dwdq(double q) {
+  EDACSPH_INLINE static double dwdq(double q) {
     const double t = detail::pos(1.0 - 0.5 * q);
     const double s = -5.0 * q * t * t * t;  // d/dq[(1-q/2)^4 (2q+1)]
     return q < 2.0 ? s : 0.0;
@@ -87,12 +89,12 @@ struct WendlandC4 {
   static constexpr const char* name = "wendland4";
   static constexpr double q_max = 2.0;
   static constexpr double sigma(int dim) { return dim == 2 ? 9.0 / (4.0 * kPi) : 495.0 / (256.0 * kPi); }
-  static double w(double q) {
+  EDACSPH_INLINE static double w(double q) {
     const double t = detail::pos(1.0 - 0.5 * q), t2 = t * t;
     const double s = t2 * t2 * t2 * (35.0 / 12.0 * q * q + 3.0 * q + 1.0);
     return q < 2.0 ? s : 0.0;
   }
-  static double dwdq(double q) {
+  EDACSPH_INLINE static double dwdq(double q) {
     const double t = detail::pos(1.0 - 0.5 * q), t2 = t * t;
     const double s = -(7.0 / 3.0) * q * (2.0 + 5.0 * q) * t2 * t2 * t;  // d/dq of w, factored
     return q < 2.0 ? s : 0.0;
@@ -119,16 +121,16 @@ struct Kernel {
       throw InputError("kernel: h = " + std::to_string(h_) + " is out of range (the kernel normalisation overflows)");
   }
 
-  double W(double r) const { return norm * Shape::w(r * inv_h); }
+  EDACSPH_INLINE double W(double r) const { return norm * Shape::w(r * inv_h); }
   // dW/dr; the gradient with respect to x_i is dWdr(r) * x_ij / r.
-  double dWdr(double r) const { return grad_norm * Shape::dwdq(r * inv_h); }
+  EDACSPH_INLINE double dWdr(double r) const { return grad_norm * Shape::dwdq(r * inv_h); }
   // (1/r) dW/dr, finite at r = 0 (every shape has dw/dq = O(q) there), so that
   // grad_i W_ij = F(r) x_ij with no division in the pair loop.
-  double F(double r) const {
+  EDACSPH_INLINE double F(double r) const {
     const double f = dWdr(r) / r;  // 0/0 at r = 0 is discarded by the select
     return r < 1e-12 * h ? 0.0 : f;
   }
-  Vec<D> gradient(const Vec<D>& xij, double r) const { return F(r) * xij; }
+  EDACSPH_INLINE Vec<D> gradient(const Vec<D>& xij, double r) const { return F(r) * xij; }
 };
 
 // Call f with a value of Kernel<Shape, D> for the run-time kind: the one place a kind is dispatched.
