@@ -32,8 +32,9 @@ build both times) in the same round. Quartiles over the rounds; then the median 
 runs' CPU time (2 threads over 1, waits included) and, on Linux, the steal each code's 2-thread
 runs saw (the hypervisor's share of the machine's CPU time, /proc/stat) with the speed-ups of the
 rounds that saw almost none. ``--versus`` times edacsph's edac-tv and PySPH's Taylor-Green EDAC
-(``--scheme edac --openmp``) on the same thread count, alternately in fresh processes, per round:
-each code's seconds per step of its time loop (start-up, set-up and code generation excluded),
+(``--scheme edac --openmp``, with edacsph's stable step, at most 1e-4) on the same thread count,
+alternately in fresh processes, per round: each code's seconds per step of its time loop
+(start-up, set-up and code generation excluded),
 the throughput of each and their ratio (median and range over the rounds). ``--overhead`` bounds Python's share of a step two ways: an 8 x 8
 run over a full one, and run()'s wall time outside the core's calls.
 """
