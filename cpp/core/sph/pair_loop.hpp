@@ -101,6 +101,19 @@ constexpr std::size_t kRowLanes = 8;
 
 inline std::size_t padded_row_length(std::size_t n) { return (n + kRowLanes - 1) / kRowLanes * kRowLanes; }
 
+// The row loops themselves run over the row rounded up to the target's vector width only: on a
+// 256-bit target the entries of a block of eight past that would be computed for nothing (LaneSums
+// masks every entry past n, whatever the buffer holds there), a fifth of the row at 26 neighbours.
+#if defined(__AVX512F__)
+constexpr std::size_t kSimdDoubles = 8;
+#elif defined(__AVX__)
+constexpr std::size_t kSimdDoubles = 4;
+#else
+constexpr std::size_t kSimdDoubles = 2;
+#endif
+static_assert(kRowLanes % kSimdDoubles == 0, "a vector of the target must divide a block of the sums");
+inline std::size_t simd_row_length(std::size_t n) { return (n + kSimdDoubles - 1) / kSimdDoubles * kSimdDoubles; }
+
 // A row of a neighbour list as the row-wise loops take it: n entries, their source indices as
 // 64-bit integers (with 32-bit ones in the loop GCC takes 16 entries an iteration at 512 bits:
 // two vectors of every double, registers spilled, every other row in its remainder loop), padded
@@ -248,7 +261,7 @@ inline void row_simd_impl(const std::int64_t* idx, std::size_t n, const Vec<D>& 
 // Call e(t, j, x, y, z, r^2, r) for every entry t of a padded row (sources at columns xs), with
 // x_ij = (x, y, z) (z = 0 in 2D), r^2 and r exactly as for_each_pair computes them, in one loop
 // meant to vectorise: e should only compute and store into per-entry buffers at t. e is also
-// called for the padding entries n <= t < r.padded(), with the row's last source j, so its
+// called for the padding entries n <= t < simd_row_length(n), with the row's last source j, so its
 // buffers need that room (RowScratch::ensure gives it); LaneSums leaves their values out. (Scalars
 // rather than a small array: GCC does not vectorise a loop with an aggregate in it.)
 template <int D, class E>
@@ -256,8 +269,9 @@ inline void row_simd(const Box<D>& box, const PaddedRow& r, const Vec<D>& xi, co
   if (r.n == 0) return;
   std::array<double, D> L{};
   const unsigned per = detail::periodic_mask(box, L);
-  detail::with_periodic_mask<D>(
-      per, [&](auto PER) { detail::row_simd_impl<D, decltype(PER)::value>(r.idx, r.padded(), xi, xs, L, e); });
+  detail::with_periodic_mask<D>(per, [&](auto PER) {
+    detail::row_simd_impl<D, decltype(PER)::value>(r.idx, simd_row_length(r.n), xi, xs, L, e);
+  });
 }
 
 // kRowLanes partial sums as a GNU vector (GCC and Clang): elementwise arithmetic, one vector add
