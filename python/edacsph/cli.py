@@ -85,9 +85,8 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
         dest="escaped",
         action="store_const",
         const="remove",
-        help="remove fluid that leaves the box above the walls of a free-surface case (a "
-        "splash out of the tank) instead of stopping, and count it in mass_balance.csv; may be "
-        "given at a restart",
+        help="remove fluid that leaves the box of a free-surface case (a splash out of the "
+        "tank) instead of stopping, and count it in mass_balance.csv; may be given at a restart",
     )
     run.add_argument(
         "--skin",

@@ -795,7 +795,7 @@ class Simulation:
 
     def mass_balance(self) -> dict[str, float] | None:
         """Mass (and particles) that entered through the inlets, left through the outlets (with
-        ``escaped="remove"``: left the box above the walls) and is held now and at the start, or
+        ``escaped="remove"``: left the box) and is held now and at the start, or
         None without either. ``imbalance`` (held - held0 - in + out (+ escaped), in exact
         arithmetic) is 0 unless particles were lost."""
         if self._balance is None:

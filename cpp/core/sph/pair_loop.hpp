@@ -91,12 +91,12 @@ inline void for_each_pair(const Box<D>& box, const NeighborList& nl, std::size_t
 // of the same row at the round-off level: the order is another one). Buffers are per thread and
 // reused: no allocation in a steady state.
 
-// A row-wise loop (row_simd) runs over its row rounded up to a whole number of these entries, the
-// padding repeating the row's last source, so that every entry is computed by the vector code and
-// none by the compiler's slower scalar remainder loop; the sums (LaneSums) then take whole blocks
-// too. Eight: one 512-bit vector of doubles
-// (two 256-bit ones elsewhere). A constant of the source, not of the target, because it fixes the
-// order of the sums: every build sums in the same order.
+// Rows are padded to a whole number of these entries, the padding repeating the row's last
+// source, and the sums (LaneSums) take whole blocks. Eight: one 512-bit vector of doubles (two
+// 256-bit ones elsewhere). A constant of the source, not of the target, because it fixes the
+// order of the sums: every build sums in the same order. The row loops (row_simd) run to a whole
+// number of the target's vectors (simd_row_length), so that every entry is computed by the vector
+// code and none by the compiler's slower scalar remainder loop.
 constexpr std::size_t kRowLanes = 8;
 
 inline std::size_t padded_row_length(std::size_t n) { return (n + kRowLanes - 1) / kRowLanes * kRowLanes; }
