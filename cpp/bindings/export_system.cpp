@@ -56,12 +56,19 @@ void export_system(py::module_& m, const char* name) {
            "Keep the lists over several steps with this skin (a length; 0: rebuilt every update); "
            "adds the fluid properties x_nl, y_nl[, z_nl] (the positions of the last build).")
       .def_property_readonly("skin", &S::skin)
+      .def_property("narrow_lists", &S::narrow_lists, &S::set_narrow_lists,
+                    "Whether the fluid-fluid list is held in the narrow form (16 bits an entry, relative to "
+                    "a base per row: half the memory of the wide form), as it is without a skin wherever no "
+                    "row spans more than 65,536 fluid indices (after a build that found one, the wide form is kept). "
+                    "Set False to keep the wide form from the next build on, True to try the narrow one "
+                    "again; the form changes the storage only, never a result.")
       .def_property_readonly("list_radius", &S::list_radius)
       .def_property_readonly("builds", &S::builds, "Number of list builds so far.")
       .def_property_readonly("list_refills", &S::list_refills,
                              "Passes of the list builds (fluid-fluid, fluid-wall, wall-fluid) beyond one "
                              "per build: a first build counts its rows first, a list with a row that "
-                             "outgrew its slot passes again.")
+                             "outgrew its slot passes again, and so does a fluid-fluid list whose rows "
+                             "outgrew the narrow form (once: later builds keep the wide form).")
       .def("restore_lists", &S::restore_lists, release(),
            "Rebuild the lists with a skin from the positions of their last build (a restart).")
       .def("capture_wall_forces", &S::capture_wall_forces, py::arg("on"),
@@ -207,7 +214,8 @@ void export_system(py::module_& m, const char* name) {
           [](const S& s) {
             py::dict d;
             auto put = [&](const char* k, const NeighborList& nl) {
-              d[k] = py::make_tuple(nl_array(nl.offsets), nl_array(nl.indices));
+              const NeighborList w = nl.widened();
+              d[k] = py::make_tuple(nl_array(w.offsets), nl_array(w.indices));
             };
             put("fluid-fluid", s.ff());
             put("fluid-wall", s.fw());

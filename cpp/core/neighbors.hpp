@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -22,11 +24,41 @@
 namespace edacsph {
 
 // Compressed sparse rows: the neighbours of particle i are indices[offsets[i] .. offsets[i+1]).
+//
+// A list of an array with itself built with `narrow` (build_neighbor_list_in_place: a System's
+// fluid-fluid list, the largest thing a run holds) stores each entry in 16 bits instead: entry e
+// of row i is (base[i] + rel[e]) mod n, n the number of rows, and `indices` is empty. The fluid is
+// kept sorted by cell, so a row's neighbours lie within a few cells' worth of indices, and modulo
+// n also across a periodic axis (the first and the last cells along it are neighbours); a build
+// in which some row spans more than 2^16 indices falls back to the wide form. Readers take either
+// form through entry() or a row's decoded copy (RowScratch::row_of): the form never shows in a
+// result.
 struct NeighborList {
   std::vector<Offset> offsets{0};
   std::vector<PIndex> indices;
+  std::vector<std::uint16_t> rel;  // the narrow form's entries
+  std::vector<PIndex> base;        // the narrow form's row bases
+  bool narrow = false;
   std::size_t num_points() const { return offsets.size() - 1; }
-  std::size_t num_entries() const { return indices.size(); }
+  std::size_t num_entries() const { return narrow ? rel.size() : indices.size(); }
+  // Entry e (an offset into the entries) of row i.
+  PIndex entry(std::size_t i, Offset e) const {
+    const auto k = static_cast<std::size_t>(e);
+    if (!narrow) return indices[k];
+    const auto n = static_cast<std::int64_t>(num_points());
+    const std::int64_t j = static_cast<std::int64_t>(base[i]) + rel[k];
+    return static_cast<PIndex>(j >= n ? j - n : j);
+  }
+  // The wide form of this list (a copy, for inspection).
+  NeighborList widened() const {
+    if (!narrow) return *this;
+    NeighborList w;
+    w.offsets = offsets;
+    w.indices.resize(rel.size());
+    for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
+      for (Offset e = offsets[i]; e < offsets[i + 1]; ++e) w.indices[static_cast<std::size_t>(e)] = entry(i, e);
+    return w;
+  }
 };
 
 namespace detail {
@@ -393,18 +425,32 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
 }
 
 namespace detail {
+constexpr PIndex kNarrowSpan = 65535;  // the largest index span a row of the narrow form takes
+
 // The in-place fill of a list of n rows (build_neighbor_list_in_place, build_query_list_in_place):
 // slots of len[i] entries, then find_rows(put, over) finds every row, calling put(i, row, m, over)
 // with each (copied into its slot if it fits, else `over` set); passes again with the exact
-// lengths if some row did not fit; then closes up the slots. Returns the number of passes.
+// lengths if some row did not fit; then closes up the slots. With `narrow` the rows are stored in
+// the narrow form (NeighborList), or, when some row spans more than kNarrowSpan indices, the pass
+// runs again in the wide one. Returns the number of passes.
 template <class FindRows>
 int fill_in_place(std::size_t n, NeighborList& out, std::vector<PIndex>& len, std::vector<Offset>& scan_totals,
-                  FindRows&& find_rows) {
+                  FindRows&& find_rows, bool narrow = false) {
   if (len.size() != n) len.assign(n, 0);
   out.offsets.resize(n + 1);
   out.offsets[0] = 0;
   const auto nn = static_cast<std::int64_t>(n);
   int passes = 0;
+  // Room for `total` entries in v; the old entries are not needed (every row is written again):
+  // freed rather than copied into the new buffer, with room for the margins of the builds that
+  // follow.
+  auto room = [n](auto& v, std::size_t total) {
+    if (total > v.capacity()) {
+      std::remove_reference_t<decltype(v)>().swap(v);
+      v.reserve(total + total / 16 + 2 * n);
+    }
+    v.resize(total);
+  };
   for (;;) {
     ++passes;
     // slots: offsets[i] is the start of row i's slot of len[i] entries
@@ -414,38 +460,99 @@ int fill_in_place(std::size_t n, NeighborList& out, std::vector<PIndex>& len, st
     for (std::int64_t i = 0; i < nn; ++i) off[i + 1] = cap[i];
     inclusive_scan_parallel(off + 1, n, scan_totals);
     const auto total = static_cast<std::size_t>(off[n]);
-    if (total > out.indices.capacity()) {
-      // the old entries are not needed (every row is written again): freed rather than copied
-      // into the new buffer, with room for the margins of the builds that follow
-      std::vector<PIndex>().swap(out.indices);
-      out.indices.reserve(total + total / 16 + 2 * n);
-    }
-    out.indices.resize(total);
-    PIndex* idx = out.indices.data();
-    auto put = [off, cap, idx](std::size_t i, const PIndex* row, std::size_t m, bool& over) {
-      if (m <= static_cast<std::size_t>(cap[i]))
-        std::copy(row, row + m, idx + off[i]);
-      else
-        over = true;
-      cap[i] = static_cast<PIndex>(m);
-    };
     std::atomic<bool> overflow{false};
-    find_rows(put, overflow);
+    out.narrow = narrow;
+    if (narrow) {
+      std::vector<PIndex>().swap(out.indices);
+      room(out.rel, total);
+      out.base.resize(n);
+      std::uint16_t* rel = out.rel.data();
+      PIndex* base = out.base.data();
+      std::atomic<bool> far{false};
+      // offsets j - i taken modulo n into [-n/2, n - n/2): a row across a periodic axis is as
+      // compact as any other
+      const std::int64_t nm = nn, half = nn / 2;
+      auto put = [off, cap, rel, base, &far, nm, half](std::size_t i, const PIndex* row, std::size_t m, bool& over) {
+        if (m <= static_cast<std::size_t>(cap[i])) {
+          auto offset = [&](PIndex j) {
+            std::int64_t d = static_cast<std::int64_t>(j) - static_cast<std::int64_t>(i);
+            if (d < -half) d += nm;
+            if (d >= nm - half) d -= nm;
+            return d;
+          };
+          std::uint16_t* dst = rel + off[i];
+          // most rows: their least index as the base (two vectorised passes)
+          PIndex lo = m > 0 ? row[0] : 0, hi = lo;
+          for (std::size_t t = 0; t < m; ++t) {
+            lo = std::min(lo, row[t]);
+            hi = std::max(hi, row[t]);
+          }
+          if (hi - lo <= kNarrowSpan) {
+            base[i] = lo;
+            for (std::size_t t = 0; t < m; ++t) dst[t] = static_cast<std::uint16_t>(row[t] - lo);
+          } else {  // a row across a periodic axis: offsets modulo n
+            std::int64_t dlo = offset(row[0]), dhi = dlo;
+            for (std::size_t t = 1; t < m; ++t) {
+              dlo = std::min(dlo, offset(row[t]));
+              dhi = std::max(dhi, offset(row[t]));
+            }
+            if (dhi - dlo > kNarrowSpan) {
+              far.store(true, std::memory_order_relaxed);
+            } else {
+              std::int64_t b = static_cast<std::int64_t>(i) + dlo;
+              if (b < 0) b += nm;
+              if (b >= nm) b -= nm;
+              base[i] = static_cast<PIndex>(b);
+              for (std::size_t t = 0; t < m; ++t) dst[t] = static_cast<std::uint16_t>(offset(row[t]) - dlo);
+            }
+          }
+        } else {
+          over = true;
+        }
+        cap[i] = static_cast<PIndex>(m);
+      };
+      find_rows(put, overflow);
+      if (far.load()) {  // len now holds the exact lengths: the wide pass fits
+        narrow = false;
+        std::vector<std::uint16_t>().swap(out.rel);
+        std::vector<PIndex>().swap(out.base);
+        continue;
+      }
+    } else {
+      std::vector<std::uint16_t>().swap(out.rel);
+      std::vector<PIndex>().swap(out.base);
+      room(out.indices, total);
+      PIndex* idx = out.indices.data();
+      auto put = [off, cap, idx](std::size_t i, const PIndex* row, std::size_t m, bool& over) {
+        if (m <= static_cast<std::size_t>(cap[i]))
+          std::copy(row, row + m, idx + off[i]);
+        else
+          over = true;
+        cap[i] = static_cast<PIndex>(m);
+      };
+      find_rows(put, overflow);
+    }
     if (!overflow.load()) break;  // else len holds the exact lengths: the next pass fits
   }
   // Close up the slots: row i moves from its slot start to the sum of the lengths before it, which
   // is never beyond it (each row fits its slot), so a forward pass reads every row before any
   // other row is written over it.
-  Offset dst = 0;
-  PIndex* idx = out.indices.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Offset src = out.offsets[i];
-    out.offsets[i] = dst;
-    if (src != dst) std::copy(idx + src, idx + src + len[i], idx + dst);
-    dst += len[i];
-  }
-  out.offsets[n] = dst;
-  out.indices.resize(static_cast<std::size_t>(dst));
+  auto close_up = [&](auto& v) {
+    Offset dst = 0;
+    auto* e = v.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Offset src = out.offsets[i];
+      out.offsets[i] = dst;
+      if (src != dst) std::copy(e + src, e + src + len[i], e + dst);
+      dst += len[i];
+    }
+    out.offsets[n] = dst;
+    v.resize(static_cast<std::size_t>(dst));
+  };
+  if (out.narrow)
+    close_up(out.rel);
+  else
+    close_up(out.indices);
   return passes;
 }
 }  // namespace detail
@@ -457,10 +564,11 @@ int fill_in_place(std::size_t n, NeighborList& out, std::vector<PIndex>& len, st
 // layout. Peak memory: the list and its margin, where build_neighbor_list holds the list twice
 // (its per-block parts and the list). A row longer than its slot makes the pass run again with
 // slots of the exact lengths the pass found (so a first build, len empty, is a counting pass and
-// a filling one). On return len holds the row lengths. Returns the number of passes (1 or 2).
+// a filling one). On return len holds the row lengths. Returns the number of passes (1 to 3).
+// With `narrow` the list is stored in the narrow form where every row allows it (NeighborList).
 template <int D, class RowFn = NoRowFn>
 int build_neighbor_list_in_place(const CellList<D>& cells, bool include_self, NeighborList& out,
-                                 std::vector<PIndex>& len, RowFn&& row_done = {}) {
+                                 std::vector<PIndex>& len, RowFn&& row_done = {}, bool narrow = false) {
   constexpr bool kR2 = !std::is_same_v<std::decay_t<RowFn>, NoRowFn>;
   const std::size_t n = cells.size();
   const double r2max = cells.radius() * cells.radius();
@@ -468,36 +576,40 @@ int build_neighbor_list_in_place(const CellList<D>& cells, bool include_self, Ne
   detail::ScratchLease<D> lease(cells);
   const auto& order = cells.order();
   const std::array<double, D> L = detail::box_lengths(cells.box());
-  return detail::fill_in_place(n, out, len, lease.get().scan_totals, [&](auto& put, std::atomic<bool>& overflow) {
-    // blocks by affinity, as build_neighbor_list: a thread finds about the rows it later reads
-    AffineBlocks blocks(nb);
+  return detail::fill_in_place(
+      n, out, len, lease.get().scan_totals,
+      [&](auto& put, std::atomic<bool>& overflow) {
+        // blocks by affinity, as build_neighbor_list: a thread finds about the rows it later reads
+        AffineBlocks blocks(nb);
 #pragma omp parallel
-    blocks.run([&](std::int64_t b) {
-      detail::Candidates& cand = detail::thread_candidates();
-      detail::Stencil st;
-      std::int64_t cur = -1;
-      bool over = false;
-      const std::size_t k0 = static_cast<std::size_t>(b) * detail::kRowBlock, k1 = std::min(n, k0 + detail::kRowBlock);
-      for (std::size_t k = k0; k < k1; ++k) {
-        const std::int64_t cell = cells.cell_of_sorted(k);
-        if (cell != cur) {
-          detail::make_stencil(cells, cell, st);
-          detail::gather_candidates(cells, st, cand);
-          cur = cell;
-        }
-        std::array<double, D> xi{};
-        for (int a = 0; a < D; ++a) xi[a] = cells.sorted_coords(a)[k];
-        PIndex* row = cand.row.data();
-        const std::size_t m = include_self
-                                  ? detail::select_dispatch<D, false, kR2>(st.image, cand, xi, L, r2max, 0, row)
-                                  : detail::select_dispatch<D, true, kR2>(st.image, cand, xi, L, r2max, order[k], row);
-        const auto i = static_cast<std::size_t>(order[k]);
-        if constexpr (kR2) row_done(i, cand.kept_r2.data(), m);
-        put(i, row, m, over);
-      }
-      if (over) overflow.store(true, std::memory_order_relaxed);
-    });
-  });
+        blocks.run([&](std::int64_t b) {
+          detail::Candidates& cand = detail::thread_candidates();
+          detail::Stencil st;
+          std::int64_t cur = -1;
+          bool over = false;
+          const std::size_t k0 = static_cast<std::size_t>(b) * detail::kRowBlock,
+                            k1 = std::min(n, k0 + detail::kRowBlock);
+          for (std::size_t k = k0; k < k1; ++k) {
+            const std::int64_t cell = cells.cell_of_sorted(k);
+            if (cell != cur) {
+              detail::make_stencil(cells, cell, st);
+              detail::gather_candidates(cells, st, cand);
+              cur = cell;
+            }
+            std::array<double, D> xi{};
+            for (int a = 0; a < D; ++a) xi[a] = cells.sorted_coords(a)[k];
+            PIndex* row = cand.row.data();
+            const std::size_t m =
+                include_self ? detail::select_dispatch<D, false, kR2>(st.image, cand, xi, L, r2max, 0, row)
+                             : detail::select_dispatch<D, true, kR2>(st.image, cand, xi, L, r2max, order[k], row);
+            const auto i = static_cast<std::size_t>(order[k]);
+            if constexpr (kR2) row_done(i, cand.kept_r2.data(), m);
+            put(i, row, m, over);
+          }
+          if (over) overflow.store(true, std::memory_order_relaxed);
+        });
+      },
+      narrow);
 }
 
 // For each of n target points (coordinates tgt[a][i]), every binned point of `cells` closer than the
@@ -629,6 +741,10 @@ void prune_list(const NeighborList& in, const Box<D>& box, const CCols<D>& xi, c
                 RowFn&& row_done = {}) {
   constexpr bool kR2 = !std::is_same_v<std::decay_t<RowFn>, NoRowFn>;
   const std::size_t n = in.num_points();
+  if (in.narrow) throw std::logic_error("prune_list: the input list is in the narrow form");
+  out.narrow = false;
+  std::vector<std::uint16_t>().swap(out.rel);
+  std::vector<PIndex>().swap(out.base);
   out.offsets.resize(n + 1);
   out.offsets[0] = 0;
   stage.resize(in.indices.size());

@@ -3,13 +3,14 @@ allocated, against what the machine has: a run too large is refused with both fi
 being killed by the kernel part-way.
 
 Per particle (docs/schemes.md, "Memory"): every property the scheme allocates (8 bytes each), its
-neighbour lists (the full fluid-fluid list holds every neighbour once per row as a 4-byte index;
-it is built in place, in slots of the last build's row length plus 1/32 and two entries, and
-keeps each row's length, 4 bytes, beside its 8-byte row offset; walls keep no list among
-themselves), the cell list (order, cell key and the sorted coordinates), the stages'
-per-particle work arrays and the set-up's temporaries (the one calibrated term). The neighbour
-count is that of a lattice at spacing dx inside the kernel support. A lattice being built also
-holds its meshgrid and the stacked coordinates.
+neighbour lists (the full fluid-fluid list holds every neighbour once per row, without a skin as a
+2-byte index relative to a 4-byte base per row (the narrow form), with one as a 4-byte index; it
+is built in place, in slots of the last build's row length plus 1/32 and two entries, and keeps
+each row's length, 4 bytes, beside its 8-byte row offset; walls keep no list among themselves),
+the cell list (order, cell key and the sorted coordinates), the stages' per-particle work arrays
+and the set-up's temporaries (the one calibrated term). The neighbour count is that of a lattice
+at spacing dx inside the kernel support. A lattice being built also holds its meshgrid and the
+stacked coordinates.
 """
 
 from __future__ import annotations
@@ -67,7 +68,9 @@ def bytes_per_particle(scheme: Any, dim: int, skin: float = 0.0) -> float:
     the kept list with the skin (in place, as above), its pruning's staging (4 bytes an entry)
     and the positions of the last build."""
     props = _BASE_PROPS + dim - 2 + len(scheme.fluid_properties(dim))
-    lists = _in_place_list(neighbours(scheme, dim))
+    lists = _in_place_list(neighbours(scheme, dim), 4.0 if skin > 0 else 2.0)
+    if skin == 0:
+        lists += 4.0  # the narrow form's base per row
     cells = 4 + 8 + 8 * dim
     extra = 0.0
     if skin > 0:
@@ -77,10 +80,10 @@ def bytes_per_particle(scheme: Any, dim: int, skin: float = 0.0) -> float:
     return 8.0 * (props + _WORK_ARRAYS + _SETUP_ARRAYS) + lists + cells + extra
 
 
-def _in_place_list(entries: float) -> float:
-    """Bytes per row of a list built in place: 4-byte entries in slots of 33/32 of the row and
-    two entries more, the 8-byte row offset and the 4-byte row length."""
-    return 4.0 * (entries * 33.0 / 32.0 + 2.0) + 8.0 + 4.0
+def _in_place_list(entries: float, entry_bytes: float = 4.0) -> float:
+    """Bytes per row of a list built in place: entries in slots of 33/32 of the row and two
+    entries more, the 8-byte row offset and the 4-byte row length."""
+    return entry_bytes * (entries * 33.0 / 32.0 + 2.0) + 8.0 + 4.0
 
 
 def lattice_bytes(dim: int) -> float:

@@ -40,9 +40,9 @@ def test_lattice_refused_without_a_run(monkeypatch):
 
 
 def test_budget_counts_the_run_not_only_the_lattice(monkeypatch):
-    """With 200 MB available a 600 x 600 lattice fits (about 40 MB) but its EDAC-TV run (about
-    260 MB) does not: refused inside make(), before the particle arrays exist."""
-    monkeypatch.setattr(_memory, "available_bytes", lambda: 2e8)
+    """With 150 MB available a 600 x 600 lattice fits (about 40 MB) but its EDAC-TV run (about
+    140 MB, x 1.25 headroom) does not: refused inside make(), before the particle arrays exist."""
+    monkeypatch.setattr(_memory, "available_bytes", lambda: 1.5e8)
     TG.make(nx=600)
     with pytest.raises(ValueError, match="a run of 360,000 particles with edac-tv"):
         with _memory.memory_budget(schemes.get("edac-tv")):
@@ -61,11 +61,14 @@ def test_estimate_scales_with_the_scheme():
     heavy = _memory.bytes_per_particle(schemes.get("edac-tv"), 2)
     wide = _memory.bytes_per_particle(schemes.get("edac", hdx=1.3), 2)
     assert light < heavy and _memory.bytes_per_particle(schemes.get("edac"), 2) < wide
-    # a 4-byte index per neighbour: the 3D support holds about 113 lattice neighbours, 2D 28
+    # a 2-byte index per neighbour (the narrow list): the 3D support holds about 113 lattice
+    # neighbours, 2D 28; with a skin, 4 bytes
     edac = schemes.get("edac")
     n2, n3 = _memory.neighbours(edac, 2), _memory.neighbours(edac, 3)
     grow = _memory.bytes_per_particle(edac, 3) - _memory.bytes_per_particle(edac, 2)
-    assert 4 * (n3 - n2) < grow < 8 * (n3 - n2)
+    assert 2 * (n3 - n2) < grow < 4 * (n3 - n2)
+    wide = _memory.bytes_per_particle(edac, 3, skin=1e-9) - _memory.bytes_per_particle(edac, 3)
+    assert 2 * n3 < wide
 
 
 def test_cavity_without_reference_is_told_before_the_run(tmp_path):

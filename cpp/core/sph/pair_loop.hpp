@@ -66,11 +66,9 @@ inline void store(const std::array<double*, D>& cols, std::size_t i, const Vec<D
 template <int D, class F>
 inline void for_each_pair(const Box<D>& box, const NeighborList& nl, std::size_t i, const Vec<D>& xi,
                           const CCols<D>& xs, F&& f) {
-  const PIndex* p = nl.indices.data() + nl.offsets[i];
-  const PIndex* end = nl.indices.data() + nl.offsets[i + 1];
   Pair<D> q;
-  for (; p != end; ++p) {
-    q.j = *p;
+  for (Offset e = nl.offsets[i]; e < nl.offsets[i + 1]; ++e) {
+    q.j = nl.entry(i, e);
     const auto j = static_cast<std::size_t>(q.j);
     for (int a = 0; a < D; ++a) q.xij[a] = box.minimum_image(xi[a] - xs[a][j], a);
     q.r2 = q.xij.squaredNorm();
@@ -141,15 +139,24 @@ struct RowScratch {
   double* field(int k) { return buf.data() + cap * static_cast<std::size_t>(k); }
   // Row i of nl, padded, in slot 0 or 1 (valid until the slot's next use).
   PaddedRow row_of(const NeighborList& nl, std::size_t i, int slot = 0) {
-    const PIndex* idx = nl.indices.data() + nl.offsets[i];
     const auto n = static_cast<std::size_t>(nl.offsets[i + 1] - nl.offsets[i]);
     if (n == 0) return {};
     const std::size_t np = padded_row_length(n);
     auto& row = rows[static_cast<std::size_t>(slot)];
     if (row.size() < np) row.resize(std::max<std::size_t>(64, np + np / 2));
     std::int64_t* r = row.data();
-    for (std::size_t t = 0; t < n; ++t) r[t] = idx[t];
-    for (std::size_t t = n; t < np; ++t) r[t] = idx[n - 1];
+    if (nl.narrow) {  // (base + rel) mod the row count (NeighborList)
+      const std::uint16_t* rel = nl.rel.data() + nl.offsets[i];
+      const std::int64_t b = nl.base[i], m = static_cast<std::int64_t>(nl.num_points());
+      for (std::size_t t = 0; t < n; ++t) {
+        const std::int64_t j = b + rel[t];
+        r[t] = j >= m ? j - m : j;
+      }
+    } else {
+      const PIndex* idx = nl.indices.data() + nl.offsets[i];
+      for (std::size_t t = 0; t < n; ++t) r[t] = idx[t];
+    }
+    for (std::size_t t = n; t < np; ++t) r[t] = r[n - 1];
     return {r, n};
   }
 };

@@ -20,7 +20,8 @@
 // freed (kept, and rebuilt at each change, for walls that have moved: they change every step).
 //
 // Memory: the fluid-fluid list is built in place (build_neighbor_list_in_place: slots sized from
-// the last build's row lengths), so that a build never holds the list twice.
+// the last build's row lengths), so that a build never holds the list twice, and without a skin in
+// the narrow form (16-bit entries relative to a base per row) wherever its rows allow it.
 #pragma once
 
 #include <cmath>
@@ -201,6 +202,14 @@ class System {
     walls_built_ = false;
   }
   double skin() const { return skin_; }
+  // The fluid-fluid list in the narrow form (16 bits an entry, NeighborList) where its rows allow
+  // it; off: always the wide one. The form changes the storage only, never a result.
+  void set_narrow_lists(bool on) {
+    narrow_ok_ = on;
+    narrow_failed_ = false;
+  }
+  bool narrow_lists_allowed() const { return narrow_ok_; }
+  bool narrow_lists() const { return ff_.narrow; }
   // The radius the lists are built with: the kernel support plus the skin.
   double list_radius() const { return radius_ + skin_; }
   // Rebuild the lists with a skin from the positions of their last build (x_nl, y_nl[, z_nl]) as a
@@ -537,6 +546,9 @@ class System {
   // same_rows: the fluid kept its numbering since the last build (no sort, no rows replaced).
   void build_lists(const CCols<D>& xs, bool fluid_density, NeighborList& ff, NeighborList& fw, bool same_rows) {
     const double rl = list_radius();
+    // the narrow form for the list the pair loops read directly; a list with a skin is pruned
+    // (prune_list) into that one and stays wide
+    const bool narrow = narrow_ok_ && !narrow_failed_ && skin_ == 0.0;
     if (fluid_density) {
       ff_sigma_.resize(fluid_->size());
       double* out = ff_sigma_.data();
@@ -544,19 +556,22 @@ class System {
         // the kernel values overwrite the distances in the builder's scratch (no per-row lookup of
         // a thread-local buffer: in a shared library each costs a call); beyond the support (a
         // skin's entries) the kernel is exactly 0
-        refills_ += build_neighbor_list_in_place(fcells_, true, ff, row_len_,
-                                                 [&kern, out](std::size_t i, double* r2, std::size_t m) {
+        refills_ += build_neighbor_list_in_place(
+                        fcells_, true, ff, row_len_,
+                        [&kern, out](std::size_t i, double* r2, std::size_t m) {
 #pragma omp simd
-                                                   for (std::size_t t = 0; t < m; ++t)
-                                                     r2[t] = eq::number_density_term(kern, std::sqrt(r2[t]));
-                                                   out[i] = lane_sum(r2, m);
-                                                 }) -
+                          for (std::size_t t = 0; t < m; ++t) r2[t] = eq::number_density_term(kern, std::sqrt(r2[t]));
+                          out[i] = lane_sum(r2, m);
+                        },
+                        narrow) -
                     1;
       });
       ff_sigma_ready_ = true;
     } else {
-      refills_ += build_neighbor_list_in_place(fcells_, true, ff, row_len_) - 1;
+      refills_ += build_neighbor_list_in_place(fcells_, true, ff, row_len_, NoRowFn{}, narrow) - 1;
     }
+    // a scene whose rows outgrew the narrow form keeps the wide one (no failed pass per build)
+    if (narrow && !ff.narrow) narrow_failed_ = true;
     if (has_wall()) {
       if (!walls_built_ || wcells_.size() != wall_->size()) {  // a resized wall: rebuilt too
         wcells_.build(box_, rl, wall_->cpositions(), wall_->size());
@@ -686,6 +701,7 @@ class System {
   std::vector<PIndex> row_len_tmp_;
   std::int64_t refills_ = 0;
   double skin_ = 0.0;
+  bool narrow_ok_ = true, narrow_failed_ = false;
   bool lists_valid_ = false;  // lists with a skin: built, and no wall changed since
   std::int64_t builds_ = 0;
   std::size_t built_nf_ = 0, built_nw_ = 0;  // the array sizes the lists were built for
