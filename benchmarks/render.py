@@ -555,7 +555,8 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "particle as the peak resident size over that of a tiny run. Particles include the "
         "walls (edacsph: 3 layers and a solid obstacle; PySPH's example: 1 layer). Rows with "
         "steps ran to a time (`--tf`): the long run's steps and edacsph's list builds in them "
-        "(a skin keeps the lists over several steps).",
+        "(a skin keeps the lists over several steps). 16-bit list: the fluid-fluid list in the "
+        "narrow form (blank in records from before it).",
         [
             ("code", "code"),
             ("dx", "dx"),
@@ -567,6 +568,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("ns_per_particle_step", "ns / particle-step"),
             ("ns_per_fluid_step", "ns / fluid-particle-step"),
             ("bytes_per_particle", "B / particle"),
+            ("narrow_list", "16-bit list"),
         ],
     ),
     "build_and_tests": (

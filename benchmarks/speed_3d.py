@@ -7,7 +7,8 @@ its own process: edacsph's ``dam_break_3d`` case (nx = 0.55/dx) and PySPH's
 short run's wall time over the difference of their step counts, so that start-up (and PySPH's
 compilation check) cancels; runs alternate between the codes so both see the same load. Memory
 per particle: the difference of the peak resident sizes of the long run and of a tiny run of the
-same code, over the difference of their particle counts.
+same code, over the difference of their particle counts (each code's first, warm-up run is not
+measured: PySPH compiles its kernels there, inside its process).
 
 The long run is ``--long`` steps from rest, or with ``--tf`` the run to that time (the column
 collapsing and the front running: the flow a user waits for, where a neighbour list with a skin
@@ -49,7 +50,8 @@ sc = c.make(nx=nx, scheme=edacsph.schemes.get("wcsph", **opts))
 sim = edacsph.Simulation(sc, "wcsph", tf=tf, max_steps=steps, skin=skin, quiet=True, **opts)
 sim.run()
 print(json.dumps(dict(particles=len(sc.fluid) + len(sc.wall), fluid=len(sc.fluid),
-                      steps=sim.step_count, builds=sim.system.builds)))
+                      steps=sim.step_count, builds=sim.system.builds,
+                      narrow=sim.system.narrow_lists)))
 """
 
 
@@ -145,6 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     runs = {}
     for label, (code, tiny, _) in coders.items():
         if code in args.codes:
+            tiny(0)  # warm-up: PySPH compiles its kernels in its first run, inside the process
             runs[label] = dict(tiny=tiny(0))
     for steps in (args.short, long):  # alternate the codes
         for label, (_, _, fn) in coders.items():
@@ -162,6 +165,8 @@ def main(argv: list[str] | None = None) -> int:
         row = dict(code=label, dx=args.dx, particles=b["particles"], fluid=b["fluid"], steps=nb)
         if "builds" in b:
             row["list_builds"] = b["builds"]
+        if "narrow" in b:
+            row["narrow_list"] = b["narrow"]
         table.append(
             dict(
                 row,
