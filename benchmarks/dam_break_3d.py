@@ -101,6 +101,9 @@ def run_pysph(dx: float, tf: float, env: dict[str, str], out_dir: Path) -> dict:
     cmd = [PYSPH, "-m", "pysph.examples.dam_break_3d", "--dx", str(dx), "--tf", str(tf)]
     cmd += ["--no-openmp", "--pfreq", str(pfreq), "-d", str(out_dir)]
     wall, out = _run(cmd, env)
+    if not (out_dir / "results.npz").exists():  # its post-processing did not run
+        tail = " ".join(out.strip().splitlines()[-2:])
+        raise RuntimeError(f"PySPH wrote no probe pressures (results.npz) in {out_dir}: {tail}")
     res = np.load(out_dir / "results.npz")
     T, p = np.asarray(res["t"]), np.asarray(res["p0"])
     _, fr = _run([PYSPH, "-c", PYSPH_FRONTS, str(out_dir), str(dx)], env)
