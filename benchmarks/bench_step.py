@@ -42,6 +42,7 @@ run over a full one, and run()'s wall time outside the core's calls.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import platform
@@ -80,12 +81,24 @@ def steps_for(n: int, target: float) -> int:
     return max(3, int(target / n))
 
 
+def run_threads(sim: edacsph.Simulation) -> contextlib.AbstractContextManager:
+    """The threads Simulation.run() would use for ``sim`` (one below ``edacsph.serial_below()``
+    particles), as a context that yields the count; in builds without that switch, those set."""
+    policy = getattr(getattr(edacsph, "_threads", None), "run_threads", None)
+    if policy is None:
+        return contextlib.nullcontext(edacsph._core.max_threads())
+    wall = sim.scene.wall
+    return policy(len(sim.scene.fluid) + (len(wall) if wall is not None else 0))
+
+
 def time_steps(sim: edacsph.Simulation, nsteps: int, k0: int) -> float:
+    """Seconds of ``nsteps`` steps on the threads Simulation.run() would use (run_threads)."""
     s, scheme, dt = sim.system, sim.scheme, sim.dt
-    t0 = time.perf_counter()
-    for k in range(k0, k0 + nsteps):
-        scheme.step(s, dt, k * dt, k % 25 == 0)
-    return time.perf_counter() - t0
+    with run_threads(sim):
+        t0 = time.perf_counter()
+        for k in range(k0, k0 + nsteps):
+            scheme.step(s, dt, k * dt, k % 25 == 0)
+        return time.perf_counter() - t0
 
 
 def tv_rates_call(sim: edacsph.Simulation) -> Callable[[], None]:
@@ -235,8 +248,11 @@ def _worker(nx: int, threads: int, work: float) -> dict[str, float | None]:
         blocks.append(time_steps(sim, nsteps, k) / nsteps)
         k += nsteps
     wall, cpu, st1 = time.perf_counter() - wall0, time.process_time() - cpu0, host_steal_seconds()
+    with run_threads(sim) as used:  # what time_steps ran on
+        pass
     return dict(
         step=float(np.median(blocks)),
+        threads_used=used,
         cpu_step=cpu / (3 * nsteps),
         steal=steal_share(st0, st1, wall),
         tv_rates=_tv_rates_seconds(sim, max(5, nsteps)),
@@ -441,8 +457,9 @@ def scaling(nxs: list[int], rounds: int, work: float, pysph: str | None = None) 
 
 def versus(nxs: list[int], rounds: int, work: float, pysph: str, threads: int) -> list[dict]:
     """edacsph's edac-tv against PySPH's Taylor-Green EDAC, both on ``threads`` threads, in fresh
-    processes alternately (the order swapped every round): million particle-steps per second of
-    each and edacsph's over PySPH's, median and range over the rounds."""
+        processes alternately (the order swapped every round): million particle-steps per second of
+        each and edacsph's over PySPH's, median and range over the rounds. edacsph's steps run on the
+    threads Simulation.run() takes (one in a scene below ``edacsph.serial_below()`` particles)."""
     python = _pysph_python(pysph)
     if python is None:
         raise SystemExit("--versus needs --pysph PYTHON with PySPH importable")
@@ -450,11 +467,13 @@ def versus(nxs: list[int], rounds: int, work: float, pysph: str, threads: int) -
     rows = []
     for nx in nxs:
         n = nx * nx
-        ours, theirs = [], []
+        ours, theirs, used = [], [], threads
         for r in range(rounds):
             for which in ("e", "p") if r % 2 == 0 else ("p", "e"):
                 if which == "e":
-                    ours.append(_collect(_spawn(nx, threads, work))["step"])
+                    res = _collect(_spawn(nx, threads, work))
+                    ours.append(res["step"])
+                    used = res.get("threads_used", threads)
                 else:
                     theirs.append(_pysph_seconds_per_step(python, nx, threads, work)[0])
         ratio = [b / a for a, b in zip(ours, theirs, strict=True)]
@@ -462,6 +481,7 @@ def versus(nxs: list[int], rounds: int, work: float, pysph: str, threads: int) -
             nx=nx,
             n=n,
             threads=threads,
+            edacsph_threads_used=used,
             rounds=rounds,
             edacsph_mps=n / float(np.median(ours)) / 1e6,
             pysph_mps=n / float(np.median(theirs)) / 1e6,

@@ -474,10 +474,13 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "Taylor-Green: edacsph's edac-tv against PySPH's `--scheme edac --openmp`, same thread "
         "count, alternately in fresh processes; each code's time loop only (start-up, set-up and "
         "code generation excluded). Million particle-steps per second (medians over the rounds) "
-        "and edacsph's over PySPH's per round: median (min-max).",
+        "and edacsph's over PySPH's per round: median (min-max). edacsph threads: those its "
+        "steps ran on, as `Simulation.run()` takes them (one below `serial_below()` particles; "
+        "blank in records from before that switch).",
         [
             ("n", "N"),
             ("threads", "threads"),
+            ("edacsph_threads_used", "edacsph threads"),
             ("rounds", "rounds"),
             ("edacsph_mps", "edacsph M p-steps/s"),
             ("pysph_mps", "PySPH M p-steps/s"),

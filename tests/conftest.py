@@ -2,10 +2,17 @@
 
 from __future__ import annotations
 
-import numpy as np
-import pytest
+import os
 
-import edacsph
+# Tests that compare one thread with two must run two even in their small scenes: the run-time
+# switch to one thread below a particle count (edacsph._threads) is off for the suite and the
+# processes it starts; test_thread_policy.py tests the switch itself.
+os.environ.setdefault("EDACSPH_SERIAL_BELOW", "0")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import edacsph  # noqa: E402
 
 
 def brute_force_pairs(points, radius, lo=None, hi=None, periodic=None):

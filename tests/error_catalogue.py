@@ -1747,6 +1747,14 @@ CATALOGUE: list[Entry] = [
         ValueError,
         "threads must be a positive integer",
     ),
+    E(
+        "serial-below",
+        "set_serial_below",
+        "a negative particle count",
+        lambda t: edacsph.set_serial_below(-1),
+        ValueError,
+        "serial_below must be a non-negative integer",
+    ),
 ]
 
 # The command line: (id, argv, expected exit code, message fragment)

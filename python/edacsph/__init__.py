@@ -22,6 +22,7 @@ if "OMP_WAIT_POLICY" not in _os.environ and "GOMP_SPINCOUNT" not in _os.environ:
     _os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
 
 from . import _core, analysis, cases, data, schemes
+from ._threads import serial_below, set_serial_below
 from .bodies import FreeBody, Motion
 from .forces import Forces
 from .geometry import lattice, wall_layers
@@ -35,7 +36,8 @@ __version__ = "0.1.0"
 
 
 def set_threads(n: int) -> None:
-    """Use ``n`` OpenMP threads in the core (no effect in a build without OpenMP)."""
+    """Use ``n`` OpenMP threads in the core (no effect in a build without OpenMP). A run of a
+    scene below ``serial_below()`` particles uses one (:func:`set_serial_below`)."""
     if not isinstance(n, int) or isinstance(n, bool) or n < 1:
         raise ValueError(f"threads must be a positive integer, got {n!r}")
     _core.set_threads(n)
@@ -68,6 +70,8 @@ __all__ = [
     "lattice",
     "wall_layers",
     "schemes",
+    "serial_below",
+    "set_serial_below",
     "set_threads",
     "__version__",
 ]

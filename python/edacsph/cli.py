@@ -99,7 +99,11 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
     )
     run.add_argument("--pfreq", type=_positive_int, default=100, help="snapshot every N steps")
     run.add_argument("--max-steps", dest="max_steps", type=_nonneg_int, help="stop after N steps")
-    run.add_argument("--threads", type=_positive_int, help="OpenMP threads")
+    run.add_argument(
+        "--threads",
+        type=_positive_int,
+        help="OpenMP threads (a scene below serial_below(), 5,000 particles by default, runs on one)",
+    )
     run.add_argument(
         "--fields",
         help="comma-separated properties the output snapshots hold (positions always)",

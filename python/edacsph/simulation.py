@@ -18,6 +18,7 @@ import numpy as np
 
 from . import _core, _guard, _memory
 from . import schemes as _schemes
+from ._threads import run_threads
 from .bodies import FreeBody, Motion, place_prescribed, step_free
 from .forces import FORCE_COLUMNS, body_forces
 from .io import validate as _validate
@@ -71,6 +72,8 @@ class RunInfo:
     #: with inlets or outlets, or ``escaped="remove"``: mass and particles in, out, escaped and
     #: held (Simulation.mass_balance)
     mass_balance: dict[str, float] | None = None
+    #: the threads the last run's time loop used (one in scenes below ``serial_below()``)
+    threads: int = 0
 
     @property
     def particle_steps_per_second(self) -> float:
@@ -1130,50 +1133,53 @@ class Simulation:
         bounds = self._bounds()  # fixed for the run: found once
         # what a run that stopped would have left about to escape (a restart with "remove")
         self._remove_escaped()
-        restore = _install_stop_handlers(stop)
-        try:
-            while self.t < self.tf * (1 - 1e-12):
-                if self.max_steps is not None and self.step_count >= self.max_steps:
-                    break
-                dt = self._step_dt()
-                self.info.dt_min = min(self.info.dt_min, dt)  # the last step's cut aside
-                dt = min(dt, self.tf - self.t)
-                reorder = self.step_count % self.reorder_every == 0
-                captured = self._before_step(dt)
-                try:
-                    self.scheme.step(self.system, dt, self.t, reorder)
-                    self._round_rates()
-                    self._apply_open_boundaries(dt)
-                except ValueError as exc:  # the core refused the state mid-step (NaN, escape)
-                    raise BlowUpError(
-                        f"blow-up at step {self.step_count + 1}, t = {self.t + dt:.6g}: fluid {exc}"
-                        + self._over_the_top()
-                    ) from None
-                self.step_count += 1
-                steps_done += 1
-                self.t = self.t + dt
-                self._after_step(dt, captured)
-                self._remove_escaped()
-                self._check(bounds)
-                self._call_writers()
-                if self.step_count % self.pfreq == 0:
-                    self.write()
-                    k = self.checkpoint_every
-                    if k and (self.step_count // self.pfreq) % k == 0:
-                        self.write_checkpoint()
-                progress.update(self.t, self.step_count)
-                if stop:
-                    break
-        finally:
-            restore()
-            progress.close()
-            for w in self.writers:
-                w.flush(self)
-            self.info.wall_time += time.perf_counter() - t_start
-            self.info.steps = self.step_count
-            self.info.t = self.t
-            self.info.particle_steps += steps_done * n
-            self.info.mass_balance = self.mass_balance()
+        n_all = n + (len(self.scene.wall) if self.scene.wall is not None else 0)
+        with run_threads(n_all) as threads:
+            self.info.threads = threads
+            restore = _install_stop_handlers(stop)
+            try:
+                while self.t < self.tf * (1 - 1e-12):
+                    if self.max_steps is not None and self.step_count >= self.max_steps:
+                        break
+                    dt = self._step_dt()
+                    self.info.dt_min = min(self.info.dt_min, dt)  # the last step's cut aside
+                    dt = min(dt, self.tf - self.t)
+                    reorder = self.step_count % self.reorder_every == 0
+                    captured = self._before_step(dt)
+                    try:
+                        self.scheme.step(self.system, dt, self.t, reorder)
+                        self._round_rates()
+                        self._apply_open_boundaries(dt)
+                    except ValueError as exc:  # the core refused the state mid-step (NaN, escape)
+                        raise BlowUpError(
+                            f"blow-up at step {self.step_count + 1}, t = {self.t + dt:.6g}: fluid {exc}"
+                            + self._over_the_top()
+                        ) from None
+                    self.step_count += 1
+                    steps_done += 1
+                    self.t = self.t + dt
+                    self._after_step(dt, captured)
+                    self._remove_escaped()
+                    self._check(bounds)
+                    self._call_writers()
+                    if self.step_count % self.pfreq == 0:
+                        self.write()
+                        k = self.checkpoint_every
+                        if k and (self.step_count // self.pfreq) % k == 0:
+                            self.write_checkpoint()
+                    progress.update(self.t, self.step_count)
+                    if stop:
+                        break
+            finally:
+                restore()
+                progress.close()
+                for w in self.writers:
+                    w.flush(self)
+                self.info.wall_time += time.perf_counter() - t_start
+                self.info.steps = self.step_count
+                self.info.t = self.t
+                self.info.particle_steps += steps_done * n
+                self.info.mass_balance = self.mass_balance()
         if self.step_count % self.pfreq != 0:
             self.write()
         if self._last_checkpoint != self.step_count:

@@ -1,0 +1,65 @@
+"""The threads a run's time loop uses: every thread the core is set to (``set_threads``), except
+in scenes so small that waking the other threads for each of a step's parallel loops costs more
+than they give; those run on one thread (the results are bitwise the same on any count).
+
+The threshold is a particle count (fluid and walls), ``EDACSPH_SERIAL_BELOW`` in the
+environment at import or :func:`set_serial_below`; 0 always uses every thread. Its default
+comes from ``EDACSPH_SERIAL_BELOW=0 python benchmarks/bench_step.py --nx 50 70 100 --threads 1 2``
+on the 2-core machine of the benchmark records (the crossover of one and two threads).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+from . import _core
+
+DEFAULT_SERIAL_BELOW = 5000
+
+
+def _checked(n: object, what: str) -> int:
+    if not isinstance(n, int) or isinstance(n, bool) or n < 0:
+        raise ValueError(f"{what} must be a non-negative integer (a particle count), got {n!r}")
+    return n
+
+
+def _from_environment() -> int:
+    raw = os.environ.get("EDACSPH_SERIAL_BELOW")
+    if raw is None:
+        return DEFAULT_SERIAL_BELOW
+    try:
+        value = int(raw.strip())
+    except ValueError:
+        value = -1
+    return _checked(value if value >= 0 else raw, "EDACSPH_SERIAL_BELOW")
+
+
+_serial_below = _from_environment()
+
+
+def set_serial_below(n: int) -> None:
+    """Run scenes of fewer than ``n`` particles (fluid and walls) on one thread; 0: never."""
+    global _serial_below
+    _serial_below = _checked(n, "serial_below")
+
+
+def serial_below() -> int:
+    """The particle count below which a run uses one thread (:func:`set_serial_below`)."""
+    return _serial_below
+
+
+@contextmanager
+def run_threads(particles: int) -> Iterator[int]:
+    """While active, the core uses the threads a time loop over ``particles`` particles should
+    (one below :func:`serial_below`, else those set); yields that count."""
+    k = int(_core.max_threads())
+    if k > 1 and particles < _serial_below:
+        _core.set_threads(1)
+        try:
+            yield 1
+        finally:
+            _core.set_threads(k)
+    else:
+        yield k
