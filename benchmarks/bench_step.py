@@ -18,7 +18,10 @@ dam break (walls and a free surface; its nx scaled so that N is about that of Ta
 and scheme, one process with the package at PYTHONPATH=OTHER and one with this one (order
 alternated every round, so that a drift of the machine falls on both), each the median of its
 timed blocks; reported per scheme, the median ratio of this build's seconds per step over the
-other's and its range over the rounds.
+other's and its range over the rounds. Each build must be importable by PYTHONPATH alone (``pip
+install --target DIR``, run from a Python without edacsph installed: an editable install's
+import hook wins over PYTHONPATH, and a comparison in which both processes import the same core
+is refused).
 
 ``--scaling`` measures the 2-thread speed-up the way a user meets it, each thread count in a
 process of its own (switching the count inside one process can leave the second thread badly
@@ -51,6 +54,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import suite  # benchmarks/suite.py, beside this script: its PySPH helpers
@@ -272,7 +276,7 @@ def _step_worker(scheme: str, nx: int, threads: int, work: float, blocks: int) -
     for _ in range(blocks):
         out.append(time_steps(sim, nsteps, k) / nsteps)
         k += nsteps
-    return dict(step=float(np.median(out)), n=n)
+    return dict(step=float(np.median(out)), n=n, core=str(Path(edacsph._core.__file__).resolve()))
 
 
 def compare_builds(
@@ -286,7 +290,7 @@ def compare_builds(
     )
     rows = []
     for scheme in schemes:
-        ratios, mine, base, n = [], [], [], 0
+        ratios, mine, base, n, cores = [], [], [], 0, {}
         for r in range(rounds):
             order = (here, baseline) if r % 2 == 0 else (baseline, here)
             t = {}
@@ -307,6 +311,14 @@ def compare_builds(
                     raise RuntimeError(f"worker failed ({path}): {res.stderr.strip()[-300:]}")
                 out = json.loads(res.stdout.strip().splitlines()[-1])
                 t[path], n = out["step"], out["n"]
+                cores[path] = out["core"]
+            if cores[here] == cores[baseline]:
+                # an editable install's import hook wins over PYTHONPATH: both would be this build
+                raise SystemExit(
+                    f"--baseline: both processes imported the same core ({cores[here]}); "
+                    "compare two builds installed outside this environment (pip install "
+                    "--target DIR), each given by PYTHONPATH, from a Python without edacsph"
+                )
             mine.append(t[here])
             base.append(t[baseline])
             ratios.append(t[here] / t[baseline])
