@@ -85,14 +85,24 @@ def steps_for(n: int, target: float) -> int:
     return max(3, int(target / n))
 
 
+def _particles(sim: edacsph.Simulation) -> int:
+    wall = sim.scene.wall
+    return len(sim.scene.fluid) + (len(wall) if wall is not None else 0)
+
+
 def run_threads(sim: edacsph.Simulation) -> contextlib.AbstractContextManager:
     """The threads Simulation.run() would use for ``sim`` (one below ``edacsph.serial_below()``
     particles), as a context that yields the count; in builds without that switch, those set."""
     policy = getattr(getattr(edacsph, "_threads", None), "run_threads", None)
     if policy is None:
         return contextlib.nullcontext(edacsph._core.max_threads())
-    wall = sim.scene.wall
-    return policy(len(sim.scene.fluid) + (len(wall) if wall is not None else 0))
+    return policy(_particles(sim))
+
+
+def threads_used(sim: edacsph.Simulation) -> int:
+    """The count run_threads(sim) runs on."""
+    policy = getattr(getattr(edacsph, "_threads", None), "threads_for", None)
+    return edacsph._core.max_threads() if policy is None else policy(_particles(sim))
 
 
 def time_steps(sim: edacsph.Simulation, nsteps: int, k0: int) -> float:
@@ -252,11 +262,9 @@ def _worker(nx: int, threads: int, work: float) -> dict[str, float | None]:
         blocks.append(time_steps(sim, nsteps, k) / nsteps)
         k += nsteps
     wall, cpu, st1 = time.perf_counter() - wall0, time.process_time() - cpu0, host_steal_seconds()
-    with run_threads(sim) as used:  # what time_steps ran on
-        pass
     return dict(
         step=float(np.median(blocks)),
-        threads_used=used,
+        threads_used=threads_used(sim),
         cpu_step=cpu / (3 * nsteps),
         steal=steal_share(st0, st1, wall),
         tv_rates=_tv_rates_seconds(sim, max(5, nsteps)),

@@ -29,11 +29,12 @@ def _from_environment() -> int:
     raw = os.environ.get("EDACSPH_SERIAL_BELOW")
     if raw is None:
         return DEFAULT_SERIAL_BELOW
+    value: object
     try:
         value = int(raw.strip())
     except ValueError:
-        value = -1
-    return _checked(value if value >= 0 else raw, "EDACSPH_SERIAL_BELOW")
+        value = raw  # not a number: refused below, quoting the text
+    return _checked(value, "EDACSPH_SERIAL_BELOW")
 
 
 _serial_below = _from_environment()
@@ -50,16 +51,22 @@ def serial_below() -> int:
     return _serial_below
 
 
+def threads_for(particles: int) -> int:
+    """The threads a time loop over ``particles`` particles uses: one below
+    :func:`serial_below`, else those set."""
+    k = int(_core.max_threads())
+    return 1 if particles < _serial_below else k
+
+
 @contextmanager
 def run_threads(particles: int) -> Iterator[int]:
-    """While active, the core uses the threads a time loop over ``particles`` particles should
-    (one below :func:`serial_below`, else those set); yields that count."""
-    k = int(_core.max_threads())
-    if k > 1 and particles < _serial_below:
-        _core.set_threads(1)
-        try:
-            yield 1
-        finally:
-            _core.set_threads(k)
-    else:
+    """While active, the core uses :func:`threads_for` ``particles`` threads; yields that count."""
+    k, use = int(_core.max_threads()), threads_for(particles)
+    if use == k:
         yield k
+        return
+    _core.set_threads(use)
+    try:
+        yield use
+    finally:
+        _core.set_threads(k)
