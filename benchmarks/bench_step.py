@@ -265,6 +265,7 @@ def _worker(nx: int, threads: int, work: float) -> dict[str, float | None]:
     return dict(
         step=float(np.median(blocks)),
         threads_used=threads_used(sim),
+        wait_policy=edacsph.wait_policy(),
         cpu_step=cpu / (3 * nsteps),
         steal=steal_share(st0, st1, wall),
         tv_rates=_tv_rates_seconds(sim, max(5, nsteps)),
@@ -373,7 +374,7 @@ def _pysph_seconds_per_step(
     with tempfile.TemporaryDirectory(prefix="edacsph-pysph-") as d:
         # threads=2 in the command selects PySPH's --openmp build; OMP_NUM_THREADS sets the count
         cmd = suite.pysph_command(python, dict(nx=nx, dt=dt), peer, 1e9, 2, d, max_steps=steps)
-        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        env = suite.peer_env(threads)
         st0, wall0 = host_steal_seconds(), time.perf_counter()
         r = subprocess.run(cmd, capture_output=True, text=True, env=env)
         wall, st1 = time.perf_counter() - wall0, host_steal_seconds()
@@ -487,13 +488,14 @@ def versus(nxs: list[int], rounds: int, work: float, pysph: str, threads: int) -
     rows = []
     for nx in nxs:
         n = nx * nx
-        ours, theirs, used = [], [], threads
+        ours, theirs, used, waits = [], [], threads, set()
         for r in range(rounds):
             for which in ("e", "p") if r % 2 == 0 else ("p", "e"):
                 if which == "e":
                     res = _collect(_spawn(nx, threads, work))
                     ours.append(res["step"])
                     used = res.get("threads_used", threads)
+                    waits.add(res.get("wait_policy", "?"))
                 else:
                     theirs.append(_pysph_seconds_per_step(python, nx, threads, work)[0])
         ratio = [b / a for a, b in zip(ours, theirs, strict=True)]
@@ -502,6 +504,7 @@ def versus(nxs: list[int], rounds: int, work: float, pysph: str, threads: int) -
             n=n,
             threads=threads,
             edacsph_threads_used=used,
+            edacsph_wait_policy="/".join(sorted(waits)),
             rounds=rounds,
             edacsph_mps=n / float(np.median(ours)) / 1e6,
             pysph_mps=n / float(np.median(theirs)) / 1e6,

@@ -377,11 +377,13 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "Waiting threads: 1 and 2 threads, spinning and sleeping (`wait_policy.py`)",
         "Taylor-Green, edac-tv: particle-steps per second (millions) per OpenMP wait policy, each "
         "configuration in its own process; `default` is a user's start, OMP_WAIT_POLICY unset "
-        "(import edacsph then sets PASSIVE).",
+        "(import edacsph then chooses); `SPIN=N` is GOMP_SPINCOUNT=N (spin N rounds, then sleep); "
+        "busy processes: busy-looping processes run meanwhile (a shared machine).",
         [
             ("nx", "nx"),
             ("threads", "threads"),
             ("wait_policy", "wait policy"),
+            ("load", "busy processes"),
             ("median_Mps", "median M/s"),
             ("min_Mps", "min"),
             ("max_Mps", "max"),

@@ -212,6 +212,14 @@ def _jsonable(d: Any) -> Any:
     return d
 
 
+def peer_env(threads: int) -> dict[str, str]:
+    """The environment of a PySPH run on ``threads`` threads: without the wait policy edacsph set
+    in this process at import (PySPH waits as its own default says)."""
+    from edacsph._wait import without_choice
+
+    return dict(without_choice(os.environ), OMP_NUM_THREADS=str(threads))
+
+
 def run_child(cmd: list[str], env: dict[str, str] | None, timeout: float) -> dict[str, Any]:
     """Run ``cmd`` in its own process; returns rc, stdout, stderr, wall time and the child's own
     peak RSS (kB) and CPU times from wait4."""
@@ -591,8 +599,7 @@ def run_pysph(
     try:
         cmd = pysph_command(python, spec, peer, tf, threads, outdir)
         rec["command"] = " ".join(cmd[1:])
-        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-        res = run_child(cmd, env, timeout)
+        res = run_child(cmd, peer_env(threads), timeout)
         rec.update(peak_rss_kb=res["maxrss_kb"], process_wall=res["elapsed"])
         data = json_line(res["stdout"], "PYSPH_RUN_JSON ")
         if data is None:
@@ -657,7 +664,7 @@ def warm_pysph(
     outdir = tempfile.mkdtemp(prefix="pysph-warm-")
     try:
         cmd = pysph_command(python, spec, peer, 10 * spec["dt"], threads, outdir, max_steps=2)
-        res = run_child(cmd, dict(os.environ, OMP_NUM_THREADS=str(threads)), timeout)
+        res = run_child(cmd, peer_env(threads), timeout)
         if res["rc"] != 0:
             return f"warm-up failed: {_tail(res['stderr'])}"
         return f"warm-up {res['elapsed']:.1f} s"

@@ -11,18 +11,16 @@ Script a case in a few lines::
 
 from __future__ import annotations
 
-import os as _os
-
-# OpenMP threads that wait at a barrier spin by default (libgomp: ACTIVE for a while). On a machine
-# whose cores are busy with other work, a spinning waiter takes the core from the thread it waits
-# for, and 2 threads run many times slower than 1. Sleeping waiters cost little on a quiet machine
-# (benchmarks/results/README.md, "Waiting threads"). The runtime reads this once, when the core loads it below; a user's
-# own setting is kept.
-if "OMP_WAIT_POLICY" not in _os.environ and "GOMP_SPINCOUNT" not in _os.environ:
-    _os.environ["OMP_WAIT_POLICY"] = "PASSIVE"
+# How waiting OpenMP threads wait (a bounded spin on free cores, else sleep) must be in the
+# environment before the core loads the OpenMP runtime, which reads it once: importing _wait
+# chooses it, so it comes first.
+# isort: off
+from . import _wait  # noqa: F401
+# isort: on
 
 from . import _core, analysis, cases, data, schemes
 from ._threads import serial_below, set_serial_below
+from ._wait import wait_policy
 from .bodies import FreeBody, Motion
 from .forces import Forces
 from .geometry import lattice, wall_layers
@@ -49,6 +47,7 @@ def have_openmp() -> bool:
 
 
 __all__ = [
+    "wait_policy",
     "BlowUpError",
     "Forces",
     "FreeBody",

@@ -4,8 +4,10 @@ than they give; those run on one thread (the results are bitwise the same on any
 
 The threshold is a particle count (fluid and walls), ``EDACSPH_SERIAL_BELOW`` in the
 environment at import or :func:`set_serial_below`; 0 always uses every thread. Its default
-comes from ``EDACSPH_SERIAL_BELOW=0 python benchmarks/bench_step.py --nx 50 70 100 --threads 1 2``
-on the 2-core machine of the benchmark records (the crossover of one and two threads).
+depends on how waiting threads wait (_wait.py): where they sleep, each loop's wake is dear and the
+crossover of one and two threads lies near 5,000 particles; where they spin a while, it lies
+below 1,000 (``python benchmarks/wait_policy.py --nx 20 30 40 50 70 100 --policies PASSIVE
+SPIN=3000`` on the 2-core machine of the benchmark records).
 """
 
 from __future__ import annotations
@@ -14,9 +16,11 @@ import os
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-from . import _core
+from . import _core, _wait
 
+#: the default threshold where waiting threads sleep, and where they spin before they sleep
 DEFAULT_SERIAL_BELOW = 5000
+DEFAULT_SERIAL_BELOW_SPINNING = 500
 
 
 def _checked(n: object, what: str) -> int:
@@ -28,7 +32,7 @@ def _checked(n: object, what: str) -> int:
 def _from_environment() -> int:
     raw = os.environ.get("EDACSPH_SERIAL_BELOW")
     if raw is None:
-        return DEFAULT_SERIAL_BELOW
+        return DEFAULT_SERIAL_BELOW_SPINNING if _wait.spinning() else DEFAULT_SERIAL_BELOW
     value: object
     try:
         value = int(raw.strip())

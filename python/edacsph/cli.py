@@ -102,7 +102,7 @@ def build_parser(help_scheme: str | None = None) -> argparse.ArgumentParser:
     run.add_argument(
         "--threads",
         type=_positive_int,
-        help="OpenMP threads (a scene below serial_below(), 5,000 particles by default, runs on one)",
+        help="OpenMP threads (a scene below serial_below() particles runs on one; see docs/cli.md)",
     )
     run.add_argument(
         "--fields",
