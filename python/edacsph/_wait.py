@@ -52,20 +52,35 @@ def without_choice(environ: MutableMapping[str, str] | None = None) -> dict[str,
     return env
 
 
+def _own_runnable() -> int:
+    """This process's threads that are runnable now (this one among them)."""
+    n = 0
+    for task in os.listdir("/proc/self/task"):
+        try:
+            with open(f"/proc/self/task/{task}/stat") as fh:
+                # the state follows the command name, which is in parentheses
+                n += fh.read().rpartition(")")[2].split()[0] == "R"
+        except (OSError, IndexError):
+            continue  # a thread that has just ended
+    return max(n, 1)
+
+
 def runnable_others(samples: int = 10, gap: float = 0.0005) -> float | None:
-    """Processes other than this one that are runnable now, averaged over a few milliseconds
-    (``/proc/loadavg``'s count of runnable tasks, which counts this process too); None where
-    the count cannot be read."""
+    """Runnable threads of other processes now, averaged over a few milliseconds
+    (``/proc/loadavg``'s count of runnable tasks less this process's own: a library's pool that
+    spins for a while after it starts, such as OpenBLAS's when NumPy is imported, is not other
+    work); None where the counts cannot be read."""
     counts = []
     try:
         for k in range(samples):
             with open("/proc/loadavg") as fh:
-                counts.append(int(fh.read().split()[3].split("/")[0]))
+                total = int(fh.read().split()[3].split("/")[0])
+            counts.append(max(0, total - _own_runnable()))
             if k + 1 < samples:
                 time.sleep(gap)
     except (OSError, ValueError, IndexError):
         return None
-    return max(0.0, sum(counts) / len(counts) - 1.0)
+    return sum(counts) / len(counts)
 
 
 def cores() -> int:
