@@ -478,11 +478,13 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "code generation excluded). Million particle-steps per second (medians over the rounds) "
         "and edacsph's over PySPH's per round: median (min-max). edacsph threads: those its "
         "steps ran on, as `Simulation.run()` takes them (one below `serial_below()` particles; "
-        "blank in records from before that switch).",
+        "blank in records from before that switch); edacsph waiters: how its waiting threads "
+        "waited (`wait_policy()`; blank before that choice: they slept).",
         [
             ("n", "N"),
             ("threads", "threads"),
             ("edacsph_threads_used", "edacsph threads"),
+            ("edacsph_wait_policy", "edacsph waiters"),
             ("rounds", "rounds"),
             ("edacsph_mps", "edacsph M p-steps/s"),
             ("pysph_mps", "PySPH M p-steps/s"),
