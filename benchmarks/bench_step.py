@@ -99,6 +99,12 @@ def run_threads(sim: edacsph.Simulation) -> contextlib.AbstractContextManager:
     return policy(_particles(sim))
 
 
+def wait_policy() -> str:
+    """How this process's waiting threads wait (``edacsph.wait_policy()``; a build from before
+    that choice always made them sleep, unless the user chose)."""
+    return getattr(edacsph, "wait_policy", lambda: "sleep")()
+
+
 def threads_used(sim: edacsph.Simulation) -> int:
     """The count run_threads(sim) runs on."""
     policy = getattr(getattr(edacsph, "_threads", None), "threads_for", None)
@@ -193,7 +199,9 @@ def outside_core_share(nx: int, steps: int, repeats: int = 5) -> float:
     return float(np.median(out))
 
 
-def overhead(nxs: list[int], threads: list[int]) -> None:
+def overhead(nxs: list[int], threads: list[int]) -> list[dict]:
+    """Python's share of a step at each nx and thread count, two ways (printed and returned)."""
+    rows = []
     print(
         f"{'nx':>5} {'threads':>7} {'run ms/step':>11} {'8x8 ms/step':>11} {'Python share <=':>15}"
         f" {'outside core':>12}"
@@ -209,6 +217,19 @@ def overhead(nxs: list[int], threads: list[int]) -> None:
                 f"{nx:>5} {t:>7} {1e3 * full:>11.3f} {1e3 * tiny:>11.4f} {tiny / full:>14.1%}"
                 f" {outside:>12.1%}"
             )
+            rows.append(
+                dict(
+                    nx=nx,
+                    n=n,
+                    threads=t,
+                    wait_policy=wait_policy(),
+                    seconds_per_step=full,
+                    tiny_seconds_per_step=tiny,
+                    outside_core=outside,
+                    bound=tiny / full,
+                )
+            )
+    return rows
 
 
 def _tv_rates_seconds(sim: edacsph.Simulation, reps: int) -> float:
@@ -265,7 +286,7 @@ def _worker(nx: int, threads: int, work: float) -> dict[str, float | None]:
     return dict(
         step=float(np.median(blocks)),
         threads_used=threads_used(sim),
-        wait_policy=edacsph.wait_policy(),
+        wait_policy=wait_policy(),
         cpu_step=cpu / (3 * nsteps),
         steal=steal_share(st0, st1, wall),
         tv_rates=_tv_rates_seconds(sim, max(5, nsteps)),
@@ -581,7 +602,10 @@ def main() -> None:
         print(json.dumps(_worker(int(nx), int(threads), float(work))))
         return
     if args.overhead:
-        overhead(args.nx, args.threads)
+        rows = overhead(args.nx, args.threads)
+        if args.json:
+            with open(args.json, "w") as fh:
+                json.dump(dict(case="taylor_green", scheme="edac-tv", overhead=rows), fh, indent=1)
         return
     if args.versus:
         print(f"edacsph {edacsph.__version__}: Taylor-Green, edac-tv against PySPH's edac")

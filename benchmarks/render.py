@@ -739,6 +739,18 @@ def _versus_rows(rec: dict[str, Any]) -> list[Row]:
     return rows
 
 
+def _overhead_rows(rec: dict[str, Any]) -> list[Row]:
+    return [
+        dict(
+            n=r["n"],
+            threads=r["threads"],
+            share=f"{100 * r['outside_core']:.1f} %",
+            bound=f"{100 * r['bound']:.1f} %",
+        )
+        for r in rec.get("data", {}).get("overhead", [])
+    ]
+
+
 def _scaling_rows(rec: dict[str, Any]) -> list[Row]:
     rows = []
     for r in rec.get("data", {}).get("scaling", []):
@@ -780,6 +792,7 @@ DERIVE: dict[str, Callable[[dict[str, Any]], list[Row]]] = {
     "bench_step_scaling": _scaling_rows,
     "bench_step_versus": _versus_rows,
     "bench_step_baseline": _baseline_rows,
+    "bench_step_overhead": _overhead_rows,
     "snapshot_size": _snapshot_rows,
     "stability_map": _stability_rows,
 }
