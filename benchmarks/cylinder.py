@@ -10,6 +10,7 @@ and the mass balance at the end; with ``--record`` files them under benchmarks/r
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -19,6 +20,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np  # noqa: E402
 import record as rec  # noqa: E402
 
+import edacsph  # noqa: E402
 from edacsph import Forces, Interrupted, Simulation, cases  # noqa: E402
 
 #: unconfined references: Re 20 (Dennis & Chang 1970), Re 100 (Williamson 1996 and others)
@@ -77,8 +79,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--downstream", type=float, default=10.0)
     ap.add_argument("--scheme", default="edac-tv")
     ap.add_argument("--every", type=int, default=500)
+    ap.add_argument("--threads", type=int, default=0, help="OpenMP threads (0: every core)")
     ap.add_argument("--record", action="store_true")
     a = ap.parse_args(argv)
+    if a.threads:
+        edacsph.set_threads(a.threads)
     case = cases.get("cylinder")
     scene = case.make(
         scheme=a.scheme,
@@ -112,7 +117,10 @@ def main(argv: list[str] | None = None) -> int:
     )  # fmt: skip
     print(f"end t = {sim.t:.3f}: {e}; {fs}; mass balance {mb}; {wall:.0f} s")
     if r is not None:
-        r["conditions"] = "1 thread, nice 10" + (f"; {stopped}" if stopped else "")
+        r["conditions"] = (
+            f"{sim.info.threads} thread(s), nice {os.nice(0)}, waiters: {edacsph.wait_policy()}"
+            + (f"; {stopped}" if stopped else "")
+        )
         last = wake.rows[-5:]
         r["table"] = [
             dict(
