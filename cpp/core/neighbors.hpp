@@ -45,9 +45,19 @@ struct NeighborList {
   PIndex entry(std::size_t i, Offset e) const {
     const auto k = static_cast<std::size_t>(e);
     if (!narrow) return indices[k];
+    return decode(base[i], rel[k], static_cast<std::int64_t>(num_points()));
+  }
+  // Row i's entries, in order, into out[0 .. row length) (any integer type wide enough).
+  template <class T>
+  void decode_row(std::size_t i, T* out) const {
+    const auto b = static_cast<std::size_t>(offsets[i]), e = static_cast<std::size_t>(offsets[i + 1]);
+    if (!narrow) {
+      for (std::size_t k = b; k < e; ++k) out[k - b] = static_cast<T>(indices[k]);
+      return;
+    }
+    const PIndex bi = base[i];
     const auto n = static_cast<std::int64_t>(num_points());
-    const std::int64_t j = static_cast<std::int64_t>(base[i]) + rel[k];
-    return static_cast<PIndex>(j >= n ? j - n : j);
+    for (std::size_t k = b; k < e; ++k) out[k - b] = static_cast<T>(decode(bi, rel[k], n));
   }
   // The wide form of this list (a copy, for inspection).
   NeighborList widened() const {
@@ -55,9 +65,15 @@ struct NeighborList {
     NeighborList w;
     w.offsets = offsets;
     w.indices.resize(rel.size());
-    for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
-      for (Offset e = offsets[i]; e < offsets[i + 1]; ++e) w.indices[static_cast<std::size_t>(e)] = entry(i, e);
+    for (std::size_t i = 0; i + 1 < offsets.size(); ++i) decode_row(i, w.indices.data() + offsets[i]);
     return w;
+  }
+
+ private:
+  // (base + rel) mod n, the row count: base < n and rel < n, so one subtraction at most
+  static PIndex decode(PIndex b, std::uint16_t r, std::int64_t n) {
+    const std::int64_t j = static_cast<std::int64_t>(b) + r;
+    return static_cast<PIndex>(j >= n ? j - n : j);
   }
 };
 
@@ -337,6 +353,35 @@ inline void inclusive_scan_parallel(Offset* a, std::size_t n, std::vector<Offset
 
 }  // namespace detail
 
+namespace detail {
+// The rows of the cell-sorted particles k0 .. k1 (one block of a builder), in order: the stencil
+// and its candidates gathered once per cell, then for each particle k its row selected into
+// dst_for(k, cand), which must have room for cand.n entries, and done(k, i, m, r2, dst) called
+// (i = order[k], m entries, r2 their squared distances when kR2, the thread's scratch). Both list builders walk so.
+template <int D, bool kR2, class DstFor, class Done>
+void walk_block_rows(const CellList<D>& cells, std::size_t k0, std::size_t k1, bool include_self,
+                     const std::array<double, D>& L, double r2max, DstFor&& dst_for, Done&& done) {
+  const auto& order = cells.order();
+  Candidates& cand = thread_candidates();
+  Stencil st;
+  std::int64_t cur = -1;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::int64_t cell = cells.cell_of_sorted(k);
+    if (cell != cur) {
+      make_stencil(cells, cell, st);
+      gather_candidates(cells, st, cand);
+      cur = cell;
+    }
+    std::array<double, D> xi{};
+    for (int a = 0; a < D; ++a) xi[a] = cells.sorted_coords(a)[k];
+    PIndex* dst = dst_for(k, cand);
+    const std::size_t m = include_self ? select_dispatch<D, false, kR2>(st.image, cand, xi, L, r2max, 0, dst)
+                                       : select_dispatch<D, true, kR2>(st.image, cand, xi, L, r2max, order[k], dst);
+    done(k, static_cast<std::size_t>(order[k]), m, cand.kept_r2.data(), dst);
+  }
+}
+}  // namespace detail
+
 // Every j with |x_i - x_j| < radius (minimum image), for each particle i in input order; i itself is
 // included when include_self. Within a row, neighbours come in cell-stencil order. Rows are found in
 // cell-sorted order (neighbouring cells are then close in memory) and scattered to input order.
@@ -377,28 +422,18 @@ void build_neighbor_list(const CellList<D>& cells, bool include_self, NeighborLi
 #pragma omp parallel
   blocks.run([&](std::int64_t b) {
     auto& part = sc.parts[static_cast<std::size_t>(b)];
-    detail::Candidates& cand = detail::thread_candidates();
-    detail::Stencil st;
-    std::int64_t cur = -1;
     std::size_t used = 0;
     const std::size_t k0 = static_cast<std::size_t>(b) * detail::kRowBlock, k1 = std::min(n, k0 + detail::kRowBlock);
-    for (std::size_t k = k0; k < k1; ++k) {
-      const std::int64_t cell = cells.cell_of_sorted(k);
-      if (cell != cur) {
-        detail::make_stencil(cells, cell, st);
-        detail::gather_candidates(cells, st, cand);
-        cur = cell;
-      }
-      sc.row_start[k] = static_cast<Offset>(used);
-      PIndex* dst = detail::reserve_part(part, used + cand.n) + used;
-      std::array<double, D> xi{};
-      for (int a = 0; a < D; ++a) xi[a] = cells.sorted_coords(a)[k];
-      const std::size_t m = include_self
-                                ? detail::select_dispatch<D, false, kR2>(st.image, cand, xi, L, r2max, 0, dst)
-                                : detail::select_dispatch<D, true, kR2>(st.image, cand, xi, L, r2max, order[k], dst);
-      if constexpr (kR2) row_done(static_cast<std::size_t>(order[k]), cand.kept_r2.data(), m);
-      used += m;
-    }
+    detail::walk_block_rows<D, kR2>(
+        cells, k0, k1, include_self, L, r2max,
+        [&](std::size_t k, const detail::Candidates& cand) {
+          sc.row_start[k] = static_cast<Offset>(used);
+          return detail::reserve_part(part, used + cand.n) + used;
+        },
+        [&](std::size_t, std::size_t i, std::size_t m, double* r2, const PIndex*) {
+          if constexpr (kR2) row_done(i, r2, m);
+          used += m;
+        });
     sc.used[static_cast<std::size_t>(b)] = static_cast<Offset>(used);
     // Row lengths in input order (order is a permutation: every entry is written).
     for (std::size_t k = k0; k < k1; ++k) {
@@ -493,8 +528,9 @@ int fill_in_place(std::size_t n, NeighborList& out, std::vector<PIndex>& len, st
           } else {  // a row across a periodic axis: offsets modulo n
             std::int64_t dlo = offset(row[0]), dhi = dlo;
             for (std::size_t t = 1; t < m; ++t) {
-              dlo = std::min(dlo, offset(row[t]));
-              dhi = std::max(dhi, offset(row[t]));
+              const std::int64_t d = offset(row[t]);
+              dlo = std::min(dlo, d);
+              dhi = std::max(dhi, d);
             }
             if (dhi - dlo > kNarrowSpan) {
               far.store(true, std::memory_order_relaxed);
@@ -574,7 +610,6 @@ int build_neighbor_list_in_place(const CellList<D>& cells, bool include_self, Ne
   const double r2max = cells.radius() * cells.radius();
   const auto nb = static_cast<std::int64_t>((n + detail::kRowBlock - 1) / detail::kRowBlock);
   detail::ScratchLease<D> lease(cells);
-  const auto& order = cells.order();
   const std::array<double, D> L = detail::box_lengths(cells.box());
   return detail::fill_in_place(
       n, out, len, lease.get().scan_totals,
@@ -583,29 +618,16 @@ int build_neighbor_list_in_place(const CellList<D>& cells, bool include_self, Ne
         AffineBlocks blocks(nb);
 #pragma omp parallel
         blocks.run([&](std::int64_t b) {
-          detail::Candidates& cand = detail::thread_candidates();
-          detail::Stencil st;
-          std::int64_t cur = -1;
           bool over = false;
           const std::size_t k0 = static_cast<std::size_t>(b) * detail::kRowBlock,
                             k1 = std::min(n, k0 + detail::kRowBlock);
-          for (std::size_t k = k0; k < k1; ++k) {
-            const std::int64_t cell = cells.cell_of_sorted(k);
-            if (cell != cur) {
-              detail::make_stencil(cells, cell, st);
-              detail::gather_candidates(cells, st, cand);
-              cur = cell;
-            }
-            std::array<double, D> xi{};
-            for (int a = 0; a < D; ++a) xi[a] = cells.sorted_coords(a)[k];
-            PIndex* row = cand.row.data();
-            const std::size_t m =
-                include_self ? detail::select_dispatch<D, false, kR2>(st.image, cand, xi, L, r2max, 0, row)
-                             : detail::select_dispatch<D, true, kR2>(st.image, cand, xi, L, r2max, order[k], row);
-            const auto i = static_cast<std::size_t>(order[k]);
-            if constexpr (kR2) row_done(i, cand.kept_r2.data(), m);
-            put(i, row, m, over);
-          }
+          detail::walk_block_rows<D, kR2>(
+              cells, k0, k1, include_self, L, r2max,
+              [](std::size_t, detail::Candidates& cand) { return cand.row.data(); },
+              [&](std::size_t, std::size_t i, std::size_t m, double* r2, const PIndex* row) {
+                if constexpr (kR2) row_done(i, r2, m);
+                put(i, row, m, over);
+              });
           if (over) overflow.store(true, std::memory_order_relaxed);
         });
       },

@@ -145,17 +145,7 @@ struct RowScratch {
     auto& row = rows[static_cast<std::size_t>(slot)];
     if (row.size() < np) row.resize(std::max<std::size_t>(64, np + np / 2));
     std::int64_t* r = row.data();
-    if (nl.narrow) {  // (base + rel) mod the row count (NeighborList)
-      const std::uint16_t* rel = nl.rel.data() + nl.offsets[i];
-      const std::int64_t b = nl.base[i], m = static_cast<std::int64_t>(nl.num_points());
-      for (std::size_t t = 0; t < n; ++t) {
-        const std::int64_t j = b + rel[t];
-        r[t] = j >= m ? j - m : j;
-      }
-    } else {
-      const PIndex* idx = nl.indices.data() + nl.offsets[i];
-      for (std::size_t t = 0; t < n; ++t) r[t] = idx[t];
-    }
+    nl.decode_row(i, r);
     for (std::size_t t = n; t < np; ++t) r[t] = r[n - 1];
     return {r, n};
   }
