@@ -4,7 +4,8 @@ being killed by the kernel part-way.
 
 Per particle (docs/schemes.md, "Memory"): every property the scheme allocates (8 bytes each), its
 neighbour lists (the full fluid-fluid list holds every neighbour once per row, without a skin as a
-2-byte index relative to a 4-byte base per row (the narrow form), with one as a 4-byte index; it
+2-byte index relative to a 4-byte base per row (the narrow form), with one, or where the scene's
+rows span too many indices for 16 bits (:func:`narrow_expected`), as a 4-byte index; it
 is built in place, in slots of the last build's row length plus 1/32 and two entries, and keeps
 each row's length, 4 bytes, beside its 8-byte row offset; walls keep no list among themselves),
 the cell list (order, cell key and the sorted coordinates), the stages' per-particle work arrays
@@ -62,14 +63,31 @@ def neighbours(scheme: Any, dim: int) -> float:
     return math.pi * r * r if dim == 2 else 4.0 / 3.0 * math.pi * r**3
 
 
-def bytes_per_particle(scheme: Any, dim: int, skin: float = 0.0) -> float:
+#: the widest index span of a row that the narrow form holds (NeighborList, neighbors.hpp)
+NARROW_SPAN = 65535
+
+
+def narrow_expected(n_fluid: int, length_x: float, radius: float) -> bool:
+    """Whether the fluid-fluid list should take the narrow form: the fluid is sorted by cell with x
+    the slowest axis, so a row spans about the particles of the three columns of cells around
+    its own, n_fluid * 3 / (cells along x), cells at least ``radius`` wide over ``length_x`` (the
+    box on a periodic x, else the fluid's extent)."""
+    if n_fluid <= NARROW_SPAN + 1:
+        return True  # no row spans more indices than there are
+    cells = max(1, math.floor(length_x / radius)) if radius > 0 else 1
+    return n_fluid * min(1.0, 3.0 / cells) <= NARROW_SPAN
+
+
+def bytes_per_particle(scheme: Any, dim: int, skin: float = 0.0, narrow: bool = True) -> float:
     """Estimated bytes per fluid particle of a run with ``scheme`` (a wall particle costs less:
     fewer properties and no list of its own); with a neighbour-list skin (a fraction of h), also
     the kept list with the skin (in place, as above), its pruning's staging (4 bytes an entry)
-    and the positions of the last build."""
+    and the positions of the last build. ``narrow``: whether the fluid-fluid list can take the
+    narrow form (:func:`narrow_expected`); it never does with a skin."""
     props = _BASE_PROPS + dim - 2 + len(scheme.fluid_properties(dim))
-    lists = _in_place_list(neighbours(scheme, dim), 4.0 if skin > 0 else 2.0)
-    if skin == 0:
+    narrow = narrow and skin == 0
+    lists = _in_place_list(neighbours(scheme, dim), 2.0 if narrow else 4.0)
+    if narrow:
         lists += 4.0  # the narrow form's base per row
     cells = 4 + 8 + 8 * dim
     extra = 0.0
@@ -101,10 +119,13 @@ def _refuse(n: int, need: float, what: str) -> None:
         )
 
 
-def check_run(n: int, scheme: Any, dim: int, skin: float = 0.0) -> None:
-    """Refuse a run of ``n`` particles that cannot fit in the available memory."""
+def check_run(n: int, scheme: Any, dim: int, skin: float = 0.0, narrow: bool = True) -> None:
+    """Refuse a run of ``n`` particles that cannot fit in the available memory (``narrow``: see
+    :func:`bytes_per_particle`)."""
     _refuse(
-        n, n * bytes_per_particle(scheme, dim, skin), "a run of {n} particles with " + scheme.name
+        n,
+        n * bytes_per_particle(scheme, dim, skin, narrow),
+        "a run of {n} particles with " + scheme.name,
     )
 
 

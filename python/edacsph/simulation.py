@@ -247,7 +247,7 @@ class Simulation:
         self.skin = self._skin_of(skin)
         self.numerics["skin"] = self.skin
         n_all = sum(len(pa) for pa in scene.arrays().values())
-        _memory.check_run(n_all, self.scheme, scene.dim, self.skin)
+        _memory.check_run(n_all, self.scheme, scene.dim, self.skin, self._narrow_expected(scene))
         from .writers import check_writers
 
         self._writer_list = check_writers(
@@ -446,6 +446,18 @@ class Simulation:
         round-off."""
         if self.single_precision_rates:
             self.system.round_rates(self._rounded_rates, self.rate_bits)
+
+    def _narrow_expected(self, scene: Scene) -> bool:
+        """Whether the fluid-fluid list should fit the 16-bit form (``_memory.narrow_expected``)."""
+        n = len(scene.fluid)
+        if n == 0:
+            return True
+        if scene.periodic[0]:
+            length = float(scene.hi[0] - scene.lo[0])
+        else:
+            x = np.asarray(scene.fluid["x"])
+            length = float(np.nanmax(x) - np.nanmin(x))
+        return _memory.narrow_expected(n, length, self.scheme.kernel.radius(self.numerics["h"]))
 
     def _skin_of(self, skin: Any) -> float:
         """The neighbour-list skin as a fraction of h: ``skin`` checked (a non-negative finite

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import edacsph
-from edacsph import _core, cases
+from edacsph import _core, _memory, cases
 from edacsph.particles import ParticleArray
 
 RUNS = [
@@ -74,6 +74,7 @@ def test_periodic_rows_stay_narrow_beyond_the_16_bit_count():
     s, f = _system(x, y, [0.0, 0.0], [1.0, 1.0], [True, True], dx)
     s.update_neighbors(True)
     assert len(f) > 65_536 and s.narrow_lists
+    assert _memory.narrow_expected(len(f), 1.0, s.radius)  # the memory estimate foresaw it
     off, idx = s.neighbor_lists()["fluid-fluid"]
     first = idx[off[0] : off[1]]
     assert first.max() - first.min() > 65_536  # the first row does wrap
@@ -93,6 +94,7 @@ def test_a_row_spanning_too_many_indices_gets_the_wide_form():
     s, f = _system(x, y, [0.0, 0.0], [12 * dx, 20.0], [False, False], dx)
     s.update_neighbors(True)
     assert not s.narrow_lists
+    assert not _memory.narrow_expected(len(f), float(np.ptp(f["x"])), s.radius)  # foreseen
     n = len(f)
     off, idx = s.neighbor_lists()["fluid-fluid"]
     got = np.sort(np.repeat(np.arange(n), np.diff(off)) * n + idx)
@@ -102,3 +104,16 @@ def test_a_row_spanning_too_many_indices_gets_the_wide_form():
     refills = s.list_refills
     s.update_neighbors(False)
     assert not s.narrow_lists and s.list_refills == refills
+
+
+def test_the_memory_estimate_counts_the_wide_form_where_it_is_expected():
+    scheme = edacsph.schemes.get("edac-tv")
+    narrow = _memory.bytes_per_particle(scheme, 2)
+    wide = _memory.bytes_per_particle(scheme, 2, narrow=False)
+    entries = _memory.neighbours(scheme, 2)
+    # 2 bytes more an entry (and its slot margin), no 4-byte base
+    assert wide - narrow == pytest.approx(2.0 * (entries * 33 / 32 + 2) - 4.0)
+    # a skin keeps the wide form whatever the scene
+    assert _memory.bytes_per_particle(scheme, 2, 0.3) == _memory.bytes_per_particle(
+        scheme, 2, 0.3, narrow=False
+    )
