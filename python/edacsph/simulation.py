@@ -687,12 +687,19 @@ class Simulation:
             self.system.walls_changed()
         return capture
 
+    def _reduce_forces(self, captured: bool) -> None:
+        """The forces the step captured, reduced per wall particle (the walls' fx, fy[, fz] and
+        fpx, ...), while the fluid rows are still those of its lists."""
+        if captured and not self.system.reduce_wall_forces() and len(self.scene.wall):
+            raise RuntimeError(
+                f"step {self.step_count + 1}: the wall forces captured in the step could not be "
+                "reduced (the fluid changed before they were)"
+            )
+
     def _after_step(self, dt: float, captured: bool) -> None:
-        """The captured forces reduced per wall particle; free bodies advanced by them over the
-        step; prescribed bodies where they are at the new time."""
+        """Free bodies advanced by the reduced forces over the step; prescribed bodies where they
+        are at the new time."""
         sc = self.scene
-        if captured:
-            self.system.reduce_wall_forces()
         if not self._moving:
             return
         g = sc.g
@@ -1161,6 +1168,9 @@ class Simulation:
                     try:
                         self.scheme.step(self.system, dt, self.t, reorder)
                         self._round_rates()
+                        # before particles are created or removed: the captured forces belong
+                        # to the lists of this step's evaluation, which that change voids
+                        self._reduce_forces(captured)
                         self._apply_open_boundaries(dt)
                     except ValueError as exc:  # the core refused the state mid-step (NaN, escape)
                         raise BlowUpError(

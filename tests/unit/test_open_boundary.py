@@ -8,7 +8,7 @@ import gc
 import numpy as np
 import pytest
 
-from edacsph import ParticleArray, Simulation, cases
+from edacsph import Forces, ParticleArray, Simulation, cases
 from edacsph.open_boundary import Inlet, Outlet, exact_sum, open_channel
 
 
@@ -147,6 +147,24 @@ def test_cylinder_case_builds_and_runs():
     assert "recirculation" in errs
     # no fluid particle inside the cylinder
     assert (np.hypot(scene.fluid.x, scene.fluid.y) > 0.5 * scene.params["D"]).all()
+
+
+def test_forces_on_steps_that_exchange_particles_are_that_steps():
+    """A force sample belongs to the step it is taken at, also when the inlet or the outlet
+    created or removed particles in it (the step's captured forces are reduced before that
+    change voids the lists they were captured on): no sample repeats the one before it."""
+    case = cases.get("cylinder")
+    scene = case.make(nx=4, re=20.0, upstream=3.0, downstream=4.0)
+    forces = Forces(every=1, bodies="cylinder")
+    sim = Simulation(
+        scene, "edac-tv", tf=1e9, max_steps=200, writers=[forces], quiet=True,
+        **case.scheme_options("edac-tv"),
+    )  # fmt: skip
+    sim.run()
+    assert sim.mass_balance()["n_out"] > 50  # the outlet removed particles on many steps
+    cd = np.asarray(forces.table()["cylinder_cd"])[1:]
+    assert len(cd) == 200 and np.all(np.isfinite(cd))
+    assert int((np.diff(cd) == 0).sum()) == 0
 
 
 @pytest.mark.parametrize(
