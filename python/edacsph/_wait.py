@@ -26,7 +26,8 @@ SPIN_ROUNDS = 3000
 
 _USER_VARIABLES = ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")
 #: set beside the variables chosen here: a process started from this one inherits them, and must
-#: tell them from a user's
+#: tell them from a user's (a user who sets the very value chosen here in such a process, and keeps
+#: the mark, is taken for this module's choice)
 MARK = "EDACSPH_WAIT_CHOSEN"
 _SETTINGS = {"spin": {"GOMP_SPINCOUNT": str(SPIN_ROUNDS)}, "sleep": {"OMP_WAIT_POLICY": "PASSIVE"}}
 

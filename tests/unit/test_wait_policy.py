@@ -25,7 +25,15 @@ def _after_import(**env_over: str) -> dict:
     env = {
         k: v
         for k, v in os.environ.items()
-        if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT", "EDACSPH_SERIAL_BELOW", "OMP_NUM_THREADS")
+        # a user's fresh environment: not this process's choice (and its mark) inherited
+        if k
+        not in (
+            "OMP_WAIT_POLICY",
+            "GOMP_SPINCOUNT",
+            "EDACSPH_SERIAL_BELOW",
+            "OMP_NUM_THREADS",
+            _wait.MARK,
+        )
     }
     env.update(env_over)
     out = subprocess.run(
