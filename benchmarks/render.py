@@ -71,7 +71,8 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "The `cylinder` case: recirculation length L_r (in D, from the rear of the cylinder) at "
         "the end of the run, its error against the unconfined reference 0.93 D at Re = 20, its "
         "spread and mean over the last five samples (steadiness; one sample is noisy at these "
-        "nx), blockage D/H uncorrected; drag and lift coefficients of the named body `cylinder` "
+        "nx), blockage D/H uncorrected, the inlet and outlet planes' distances from the centre "
+        "(read from the command line in records from before they were columns); drag and lift coefficients of the named body `cylinder` "
         "(F / (rho U^2 D / 2)) over the second half of the run: mean drag, half the lift's range, "
         "Strouhal number from the lift's zero crossings.",
         [
@@ -79,6 +80,8 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("re", "Re"),
             ("nx", "nx (across D)"),
             ("blockage", "D/H"),
+            ("upstream", "inlet (D upstream)"),
+            ("downstream", "outlet (D downstream)"),
             ("t", "t (D/U)"),
             ("recirculation", "L_r / D"),
             ("recirculation_err", "error vs 0.93"),
@@ -798,10 +801,29 @@ DERIVE: dict[str, Callable[[dict[str, Any]], list[Row]]] = {
 }
 
 
+#: columns a script's rows gained later, read from an older record's command line: benchmark ->
+#: {column: (option, the script's default for it)}
+FROM_COMMAND: dict[str, dict[str, tuple[str, float]]] = {
+    "cylinder": {"upstream": ("--upstream", 5.0), "downstream": ("--downstream", 10.0)},
+}
+
+
+def _from_command(rec: dict[str, Any], rows: list[Row]) -> list[Row]:
+    spec = FROM_COMMAND.get(rec["benchmark"])
+    if not spec:
+        return rows
+    words = str(rec.get("command", "")).split()
+    for col, (opt, default) in spec.items():
+        value = float(words[words.index(opt) + 1]) if opt in words[:-1] else default
+        for r in rows:
+            r.setdefault(col, value)
+    return rows
+
+
 def rows_of(rec: dict[str, Any]) -> list[Row]:
     """The table rows of one record."""
     if "table" in rec:
-        return list(rec["table"])
+        return _from_command(rec, [dict(r) for r in rec["table"]])
     derive = DERIVE.get(rec["benchmark"])
     if derive is None:
         raise ValueError(f"{rec.get('_file')}: no 'table' and no way to derive one")
