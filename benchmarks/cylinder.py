@@ -1,6 +1,6 @@
 """Flow past a cylinder (the ``cylinder`` case): recirculation length against time, and at the end.
 
-    python benchmarks/cylinder.py --re 20 --nx 10 --tf 40 [--blockage 0.1] [--record]
+    python benchmarks/cylinder.py --re 20 --nx 10 --tf 40 [--blockage 0.05] [--upstream 20] [--record]
 
 Samples ``Cylinder.errors`` every ``--every`` steps (the wake's length in D), prints the series
 and the mass balance at the end; with ``--record`` files them under benchmarks/results
@@ -37,17 +37,32 @@ RE_SHEDDING = 47.0
 def force_summary(
     t: np.ndarray, cd: np.ndarray, cl: np.ndarray, D: float, U: float, re: float
 ) -> dict:
-    """Mean drag, lift amplitude (half its range) and, above the shedding onset, the Strouhal
-    number (from the lift's upward zero crossings: f D / U) over the last half of the series
-    (the flow settled)."""
+    """Over the last half of the series (the flow settled): mean drag; the lift's amplitude as
+    half its range and as sqrt(2) times its RMS about the mean (a sinusoid's amplitude, which
+    single spikes of particle noise do not move); above the shedding onset, the Strouhal number
+    f D / U from the peak of the lift's spectrum (Hann window; zero crossings count the noise's
+    too)."""
     keep = t >= t[0] + 0.5 * (t[-1] - t[0])
     t, cd, cl = t[keep], cd[keep], cl[keep]
-    up = np.nonzero((cl[:-1] < 0) & (cl[1:] >= 0))[0]
     st = None
-    if re > RE_SHEDDING and len(up) >= 3:
-        tc = t[up] - cl[up] * (t[up + 1] - t[up]) / (cl[up + 1] - cl[up])
-        st = float((len(tc) - 1) / (tc[-1] - tc[0]) * D / U)
-    return dict(cd_mean=float(cd.mean()), cl_amp=float(0.5 * (cl.max() - cl.min())), strouhal=st)
+    dev = cl - cl.mean()
+    if re > RE_SHEDDING and len(t) >= 16:
+        spec = np.abs(np.fft.rfft(dev * np.hanning(len(dev))))
+        freq = np.fft.rfftfreq(len(dev), float(np.mean(np.diff(t))))
+        k = 1 + int(np.argmax(spec[1:]))  # not the mean
+        # the peak's frequency refined by a parabola through its neighbours (bins are 1/T wide)
+        if 1 <= k < len(spec) - 1:
+            a, b, c = np.log(spec[k - 1 : k + 2] + 1e-300)
+            k_f = k + 0.5 * (a - c) / (a - 2 * b + c) if a - 2 * b + c != 0 else k
+        else:
+            k_f = k
+        st = float(k_f * (freq[1] - freq[0]) * D / U)
+    return dict(
+        cd_mean=float(cd.mean()),
+        cl_amp=float(0.5 * (cl.max() - cl.min())),
+        cl_amp_rms=float(np.sqrt(2.0) * dev.std()),
+        strouhal=st,
+    )
 
 
 class _Wake:
@@ -74,8 +89,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--re", type=float, default=20.0)
     ap.add_argument("--nx", type=int, default=10)
     ap.add_argument("--tf", type=float, default=40.0)
-    ap.add_argument("--blockage", type=float, default=0.1)
-    ap.add_argument("--upstream", type=float, default=5.0)
+    ap.add_argument("--blockage", type=float, default=0.05)
+    ap.add_argument("--upstream", type=float, default=20.0)
     ap.add_argument("--downstream", type=float, default=10.0)
     ap.add_argument("--scheme", default="edac-tv")
     ap.add_argument("--every", type=int, default=500)

@@ -73,8 +73,9 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "spread and mean over the last five samples (steadiness; one sample is noisy at these "
         "nx), blockage D/H uncorrected, the inlet and outlet planes' distances from the centre "
         "(read from the command line in records from before they were columns); drag and lift coefficients of the named body `cylinder` "
-        "(F / (rho U^2 D / 2)) over the second half of the run: mean drag, half the lift's range, "
-        "Strouhal number from the lift's zero crossings.",
+        "(F / (rho U^2 D / 2)) over the second half of the run: mean drag, half the lift's range "
+        "and sqrt(2) times its RMS (a sinusoid's amplitude), Strouhal number from the peak of "
+        "the lift's spectrum (from its zero crossings in records without the RMS column).",
         [
             ("scheme", "scheme"),
             ("re", "Re"),
@@ -90,6 +91,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("cd_mean", "C_d (mean)"),
             ("cd_ref", "C_d ref"),
             ("cl_amp", "C_l amplitude"),
+            ("cl_amp_rms", "C_l amplitude (RMS)"),
             ("strouhal", "St"),
             ("imbalance", "mass imbalance"),
             ("wall_s", "wall time (s)"),
