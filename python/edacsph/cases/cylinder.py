@@ -11,14 +11,19 @@ ghost velocity), the named body ``cylinder`` (its drag and lift coefficients
 ``cylinder_cd``, ``cylinder_cl`` in ``forces.csv``, with U and D as reference values); the fluid
 lattice fills the rest, zones included, moving at U.
 
-Blockage: D/H = ``blockage`` (0.1 by default). The references are for the unconfined cylinder:
-Re = 20, steady: recirculation length L_r = 0.93 D behind the cylinder (Coutanceau & Bouard
-1977; Dennis & Chang 1970 give 0.94 D), drag coefficient 2.05 (Dennis & Chang 1970); Re = 100:
-mean drag 1.33, lift amplitude 0.33, Strouhal number 0.165 (Williamson 1996). No correction is
-applied: with slip lateral walls Sen, Mittal & Biswas (2009, J. Fluid Mech. 620) find the
-blockage's effect insignificant below D/H = 0.01 and the bubble length non-monotonic in D/H, and
-Mishra, Sen & Verma (2021) call it small below about 0.05; at the default 0.1 the errors are
-against the unconfined values as they are, the blockage stated beside them (``docs/cases.md``).
+Blockage: D/H = ``blockage`` (0.05 by default), the inlet ``upstream`` = 20 D ahead of the centre
+by default. The references are for the unconfined cylinder: Re = 20, steady: recirculation length
+L_r = 0.93 D behind the cylinder (Coutanceau & Bouard 1977; Dennis & Chang 1970 give 0.94 D), drag
+coefficient 2.05 (Dennis & Chang 1970); Re = 100: mean drag 1.33, lift amplitude 0.33, Strouhal
+number 0.165 (Williamson 1996). No correction is applied: with slip lateral walls Sen, Mittal &
+Biswas (2009, J. Fluid Mech. 620) find the blockage's effect insignificant below D/H = 0.01 and
+the bubble length non-monotonic in D/H, and Mishra, Sen & Verma (2021) call it small below about
+0.05. At Re = 20 the inlet's distance matters as much: the inlet imposes U across its plane, and
+at low Re the cylinder slows the flow far upstream, so an inlet a few diameters ahead forces the
+flow past it faster and raises the drag; at 5 D its effect was larger than that of halving the
+blockage from 0.1 (benchmarks/results/README.md, "Flow past a cylinder"). The figures are
+compared with the unconfined values as they are, the blockage and the inlet's distance stated
+beside them (``docs/cases.md``).
 """
 
 from __future__ import annotations
@@ -74,9 +79,9 @@ class Cylinder(Case):
         Param("D", float, 1.0, "m", "cylinder diameter", "(0, inf)"),
         Param("U", float, 1.0, "m/s", "inflow speed", "(0, inf)"),
         Param("rho0", float, 1.0, "kg/m^3", "density", "(0, inf)"),
-        Param("blockage", float, 0.1, "", "D/H, H the period across the flow", "(0, 0.5]"),
+        Param("blockage", float, 0.05, "", "D/H, H the period across the flow", "(0, 0.5]"),
         Param(
-            "upstream", float, 5.0, "D", "inlet plane distance upstream of the centre", "[1, inf)"
+            "upstream", float, 20.0, "D", "inlet plane distance upstream of the centre", "[1, inf)"
         ),
         Param(
             "downstream",
@@ -92,7 +97,8 @@ class Cylinder(Case):
     tf = 40.0
     reference_note = (
         "unconfined cylinder: Re 20 L_r = 0.93 D (Coutanceau & Bouard 1977), C_d = 2.05 "
-        "(Dennis & Chang 1970); blockage D/H = 0.1 by default, uncorrected"
+        "(Dennis & Chang 1970); blockage D/H = 0.05 and the inlet 20 D upstream by default, "
+        "uncorrected"
     )
 
     def build(self, p: SimpleNamespace) -> Scene:
