@@ -690,7 +690,8 @@ class Simulation:
     def _reduce_forces(self, captured: bool) -> None:
         """The forces the step captured, reduced per wall particle (the walls' fx, fy[, fz] and
         fpx, ...), while the fluid rows are still those of its lists."""
-        if captured and not self.system.reduce_wall_forces() and len(self.scene.wall):
+        walls = self.scene.wall is not None and len(self.scene.wall) > 0
+        if captured and not self.system.reduce_wall_forces() and walls:
             raise RuntimeError(
                 f"step {self.step_count + 1}: the wall forces captured in the step could not be "
                 "reduced (the fluid changed before they were)"

@@ -167,6 +167,31 @@ def test_forces_on_steps_that_exchange_particles_are_that_steps():
     assert int((np.diff(cd) == 0).sum()) == 0
 
 
+def test_forces_that_cannot_be_reduced_stop_the_run():
+    """A step whose captured forces the core cannot reduce (their lists voided first) is an
+    error, not a sample of an earlier step's forces."""
+
+    class Refusing:  # the run's system, except that no capture can be reduced
+        def __init__(self, system):
+            self._system = system
+
+        def __getattr__(self, name):
+            return getattr(self._system, name)
+
+        def reduce_wall_forces(self):
+            return False
+
+    case = cases.get("cylinder")
+    scene = case.make(nx=4, re=20.0, upstream=3.0, downstream=4.0)
+    forces = Forces(every=2, bodies="cylinder")
+    sim = Simulation(scene, "edac-tv", tf=1e9, max_steps=4, writers=[forces], quiet=True)
+    sim.system = Refusing(sim.system)
+    with pytest.raises(
+        RuntimeError, match="step 2: the wall forces captured in the step could not"
+    ):
+        sim.run()
+
+
 @pytest.mark.parametrize(
     "make, match",
     [
