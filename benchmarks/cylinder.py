@@ -41,10 +41,11 @@ def force_summary(
     half its range and as sqrt(2) times its RMS about the mean (a sinusoid's amplitude, which
     single spikes of particle noise do not move); above the shedding onset, the Strouhal number
     f D / U from the peak of the lift's spectrum (Hann window; zero crossings count the noise's
-    too)."""
+    too) and the amplitude of the sinusoid at that frequency fitted to the lift (least squares:
+    the noise's share of the RMS left out)."""
     keep = t >= t[0] + 0.5 * (t[-1] - t[0])
     t, cd, cl = t[keep], cd[keep], cl[keep]
-    st = None
+    st = amp_fit = None
     dev = cl - cl.mean()
     if re > RE_SHEDDING and len(t) >= 16:
         spec = np.abs(np.fft.rfft(dev * np.hanning(len(dev))))
@@ -56,11 +57,19 @@ def force_summary(
             k_f = k + 0.5 * (a - c) / (a - 2 * b + c) if a - 2 * b + c != 0 else k
         else:
             k_f = k
-        st = float(k_f * (freq[1] - freq[0]) * D / U)
+        f_peak = k_f * (freq[1] - freq[0])
+        st = float(f_peak * D / U)
+        # the shedding's own amplitude: a least-squares sinusoid at the peak frequency (the
+        # broadband particle noise, which inflates the RMS, is nearly orthogonal to it)
+        w = 2.0 * np.pi * f_peak * (t - t[0])
+        basis = np.column_stack([np.cos(w), np.sin(w)])
+        coef = np.linalg.lstsq(basis, dev, rcond=None)[0]
+        amp_fit = float(np.hypot(*coef))
     return dict(
         cd_mean=float(cd.mean()),
         cl_amp=float(0.5 * (cl.max() - cl.min())),
         cl_amp_rms=float(np.sqrt(2.0) * dev.std()),
+        cl_amp_fit=amp_fit,
         strouhal=st,
     )
 
@@ -93,6 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--upstream", type=float, default=20.0)
     ap.add_argument("--downstream", type=float, default=10.0)
     ap.add_argument("--scheme", default="edac-tv")
+    ap.add_argument("--kick", type=float, default=0.0, help="start-up rotation, in D/U")
     ap.add_argument("--every", type=int, default=500)
     ap.add_argument("--threads", type=int, default=0, help="OpenMP threads (0: every core)")
     ap.add_argument("--record", action="store_true")
@@ -107,6 +117,7 @@ def main(argv: list[str] | None = None) -> int:
         blockage=a.blockage,
         upstream=a.upstream,
         downstream=a.downstream,
+        kick=a.kick,
     )
     wake = _Wake(a.every)
     forces = Forces(every=max(1, a.every // 10), bodies="cylinder")
@@ -130,6 +141,12 @@ def main(argv: list[str] | None = None) -> int:
         np.asarray(tab["t"]), np.asarray(tab["cylinder_cd"]), np.asarray(tab["cylinder_cl"]),
         P["D"], P["U"], a.re,
     )  # fmt: skip
+    # the drag's pressure and viscous parts, over the same second half as the mean drag
+    tt = np.asarray(tab["t"])
+    half = tt >= tt[0] + 0.5 * (tt[-1] - tt[0])
+    q = 0.5 * P["rho0"] * P["U"] ** 2 * P["D"]
+    fs["cd_p"] = float(np.mean(np.asarray(tab["cylinder_fpx"])[half]) / q)
+    fs["cd_v"] = float(np.mean(np.asarray(tab["cylinder_fvx"])[half]) / q)
     print(f"end t = {sim.t:.3f}: {e}; {fs}; mass balance {mb}; {wall:.0f} s")
     if r is not None:
         r["conditions"] = (
@@ -145,6 +162,7 @@ def main(argv: list[str] | None = None) -> int:
                 blockage=scene.params["blockage"],
                 upstream=a.upstream,
                 downstream=a.downstream,
+                kick=a.kick,
                 t=sim.t,
                 recirculation=e["recirculation"],
                 recirculation_err=e.get("recirculation_err"),

@@ -73,9 +73,12 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
         "spread and mean over the last five samples (steadiness; one sample is noisy at these "
         "nx), blockage D/H uncorrected, the inlet and outlet planes' distances from the centre "
         "(read from the command line in records from before they were columns); drag and lift coefficients of the named body `cylinder` "
-        "(F / (rho U^2 D / 2)) over the second half of the run: mean drag, half the lift's range "
-        "and sqrt(2) times its RMS (a sinusoid's amplitude), Strouhal number from the peak of "
-        "the lift's spectrum (from its zero crossings in records without the RMS column).",
+        "(F / (rho U^2 D / 2)) over the second half of the run: mean drag and its pressure and "
+        "viscous parts, half the lift's range, sqrt(2) times its RMS (a sinusoid's amplitude) "
+        "and the amplitude of the sinusoid at the shedding frequency fitted to it (least "
+        "squares: particle noise left out), Strouhal number from the peak of the lift's spectrum "
+        "(from its zero crossings in records without the RMS column); kick: the duration of the "
+        "start-up rotation that breaks the wake's symmetry (D/U; 0: none).",
         [
             ("scheme", "scheme"),
             ("re", "Re"),
@@ -83,6 +86,7 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("blockage", "D/H"),
             ("upstream", "inlet (D upstream)"),
             ("downstream", "outlet (D downstream)"),
+            ("kick", "kick (D/U)"),
             ("t", "t (D/U)"),
             ("recirculation", "L_r / D"),
             ("recirculation_err", "error vs 0.93"),
@@ -90,8 +94,11 @@ BENCHMARKS: dict[str, tuple[str, str, list[tuple[str, str]]]] = {
             ("recirculation_mean", "mean of last 5"),
             ("cd_mean", "C_d (mean)"),
             ("cd_ref", "C_d ref"),
+            ("cd_p", "C_d pressure"),
+            ("cd_v", "C_d viscous"),
             ("cl_amp", "C_l amplitude"),
             ("cl_amp_rms", "C_l amplitude (RMS)"),
+            ("cl_amp_fit", "C_l amplitude (fit)"),
             ("strouhal", "St"),
             ("imbalance", "mass imbalance"),
             ("wall_s", "wall time (s)"),
@@ -806,7 +813,11 @@ DERIVE: dict[str, Callable[[dict[str, Any]], list[Row]]] = {
 #: columns a script's rows gained later, read from an older record's command line: benchmark ->
 #: {column: (option, the script's default for it)}
 FROM_COMMAND: dict[str, dict[str, tuple[str, float]]] = {
-    "cylinder": {"upstream": ("--upstream", 5.0), "downstream": ("--downstream", 10.0)},
+    "cylinder": {
+        "upstream": ("--upstream", 5.0),
+        "downstream": ("--downstream", 10.0),
+        "kick": ("--kick", 0.0),
+    },
 }
 
 
@@ -822,10 +833,34 @@ def _from_command(rec: dict[str, Any], rows: list[Row]) -> list[Row]:
     return rows
 
 
+def _cylinder_drag_parts(rec: dict[str, Any], rows: list[Row]) -> list[Row]:
+    """The drag's pressure and viscous parts of a record from before they were columns: means
+    over the second half of its own force series (the case's rho0 = U = D = 1, which the
+    benchmark does not change)."""
+    f = rec.get("forces") or {}
+    if not all(k in f for k in ("t", "cylinder_fpx", "cylinder_fvx")) or not f["t"]:
+        return rows
+    t = f["t"]
+    half = [k for k, tk in enumerate(t) if tk >= t[0] + 0.5 * (t[-1] - t[0])]
+    for col, key in (("cd_p", "cylinder_fpx"), ("cd_v", "cylinder_fvx")):
+        value = sum(f[key][k] for k in half) / len(half) / 0.5
+        for r in rows:
+            r.setdefault(col, value)
+    return rows
+
+
+#: columns computed from a record's own series where its table lacks them
+FILL: dict[str, Callable[[dict[str, Any], list[Row]], list[Row]]] = {
+    "cylinder": _cylinder_drag_parts,
+}
+
+
 def rows_of(rec: dict[str, Any]) -> list[Row]:
     """The table rows of one record."""
     if "table" in rec:
-        return _from_command(rec, [dict(r) for r in rec["table"]])
+        rows = _from_command(rec, [dict(r) for r in rec["table"]])
+        fill = FILL.get(rec["benchmark"])
+        return fill(rec, rows) if fill else rows
     derive = DERIVE.get(rec["benchmark"])
     if derive is None:
         raise ValueError(f"{rec.get('_file')}: no 'table' and no way to derive one")

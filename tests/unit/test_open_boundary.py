@@ -4,6 +4,7 @@ arrays resized under user-held views, exact restarts with changed particle count
 from __future__ import annotations
 
 import gc
+import math
 
 import numpy as np
 import pytest
@@ -147,6 +148,33 @@ def test_cylinder_case_builds_and_runs():
     assert "recirculation" in errs
     # no fluid particle inside the cylinder
     assert (np.hypot(scene.fluid.x, scene.fluid.y) > 0.5 * scene.params["D"]).all()
+
+
+def test_cylinder_kick_turns_the_cylinder_and_stops():
+    """``kick`` T: angular velocity (U/D) sin(pi t/T) for t < T, then rest; 2T/pi turned in all
+    (D = U = 1), the ring still on its circle; no kick, no motion."""
+    case = cases.get("cylinder")
+    assert case.make(nx=4, re=20.0, upstream=3.0, downstream=4.0).bodies["cylinder"].kind == (
+        "fixed"
+    )
+    T = 0.04
+    scene = case.make(nx=4, re=100.0, upstream=3.0, downstream=4.0, kick=T)
+    body = scene.body("cylinder")
+    r0 = np.hypot(body.x, body.y).copy()
+    sim = Simulation(scene, "edac-tv", tf=0.5 * T, quiet=True)
+    sim.run()
+    w = math.sin(math.pi * sim.t / T)  # omega at the time reached, U/D = 1
+    speed = np.hypot(body.u, body.v)
+    assert speed == pytest.approx(w * r0, rel=1e-9)
+    assert np.allclose(body.x * body.v - body.y * body.u, w * r0**2)  # counter-clockwise
+    sim.tf = 2 * T
+    sim.run()
+    b = scene.bodies["cylinder"]
+    assert b.angle == pytest.approx(2 * T / math.pi, rel=1e-12)
+    assert np.all(body.u == 0.0) and np.all(body.v == 0.0)
+    assert np.hypot(body.x, body.y) == pytest.approx(r0, rel=1e-12)
+    with pytest.raises(ValueError, match="kick"):
+        case.make(nx=4, kick=-1.0)
 
 
 def test_forces_on_steps_that_exchange_particles_are_that_steps():

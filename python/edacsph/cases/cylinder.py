@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from ..bodies import Motion
 from ..open_boundary import Inlet, Outlet
 from ..particles import ParticleArray
 from ..scene import Scene, lattice
@@ -60,6 +61,27 @@ def cylinder_particles(radius: float, dx: float, layers: int) -> np.ndarray:
         phi = (np.arange(n) + 0.5 * (k % 2)) * (2 * math.pi / n)
         pts.append(np.column_stack([r * np.cos(phi), r * np.sin(phi)]))
     return np.concatenate(pts)
+
+
+def kick_motion(duration: float, omega0: float) -> Motion | None:
+    """The start-up rotation of ``kick``: angular velocity omega0 sin(pi t / T) for t < T (its
+    surface at omega0 D / 2, i.e. U / 2 for omega0 = U / D), at rest after, turned by
+    2 omega0 T / pi in all. None for T = 0.
+
+    A symmetric start leaves the shedding to grow from particle noise, which at coarse
+    resolution takes many shedding periods; a brief asymmetric push starts it within a few."""
+    if duration <= 0.0:
+        return None
+    T = float(duration)
+
+    def omega(t: float) -> float:
+        return omega0 * math.sin(math.pi * t / T) if 0.0 < t < T else 0.0
+
+    def angle(t: float) -> float:
+        tt = min(max(t, 0.0), T)
+        return omega0 * T / math.pi * (1.0 - math.cos(math.pi * tt / T))
+
+    return Motion(rotation=angle, angular_velocity=omega, center=(0.0, 0.0))
 
 
 def surface_offsets(pts: np.ndarray, radius: float) -> np.ndarray:
@@ -90,6 +112,14 @@ class Cylinder(Case):
             "D",
             "outlet plane distance downstream of the centre",
             "[2, inf)",
+        ),
+        Param(
+            "kick",
+            float,
+            0.0,
+            "D/U",
+            "duration of a start-up rotation that breaks the wake's symmetry (0: none)",
+            "[0, inf)",
         ),
     )
     walls = True
@@ -132,7 +162,14 @@ class Cylinder(Case):
         )
         scene = Scene(self.name, 2, lo, hi, [False, True], dx, fluid, None, params)
         # a named body: forces.csv gets cylinder_fx, .., cylinder_cd and cylinder_cl (F / (rho U^2 D / 2))
-        scene.add_body("cylinder", body, ref_point=(0.0, 0.0), ref_velocity=U, ref_length=D)
+        scene.add_body(
+            "cylinder",
+            body,
+            kick_motion(p.kick * D / U, U / D),
+            ref_point=(0.0, 0.0),
+            ref_velocity=U,
+            ref_length=D,
+        )
         scene.open_boundaries = [
             Inlet(face=x_in, U=U, layers=nbuf),
             Outlet(face=x_out, layers=nbuf),
