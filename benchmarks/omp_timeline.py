@@ -12,6 +12,7 @@ several times what perf samples put it at). ``--threads 1`` gives the spans to s
 two-thread ones.
 
     sudo python benchmarks/omp_timeline.py [--nx 100] [--steps 600] [--threads 2|1]
+        [--symbols build/_core*.so]
 """
 
 from __future__ import annotations
@@ -121,6 +122,32 @@ def events(data: str) -> dict[tuple[int, str, int], list[float]]:
     return ev
 
 
+def pair_instances(
+    ev: dict, main: int, other: int, fn: int
+) -> list[tuple[float, float, float, float]]:
+    """(main entry, main return, other entry, other return) of each run of region ``fn``, the
+    n-th run of each thread paired. A region that its ``if`` clause kept serial in every run
+    (the other thread never entered it) counts as the other entering and returning with the
+    main one. The outlined function returns before the region's closing barrier, so an entry
+    or a return alone does not say which run a thread's event belongs to: a region serial in
+    some runs and parallel in others is refused."""
+    mf, mr = ev[(main, "f", fn)], ev[(main, "r", fn)]
+    if main == other:
+        of, orr = mf, mr
+    else:
+        of, orr = ev.get((other, "f", fn), []), ev.get((other, "r", fn), [])
+    if len(mf) != len(mr) or len(of) != len(orr):
+        raise ValueError("unpaired entries and returns: lost samples? record fewer steps")
+    if not of:
+        of, orr = mf, mr
+    if len(of) != len(mf):
+        raise ValueError(
+            f"run {len(mf)} times by the main thread and {len(of)} by the other: lost samples, "
+            "or serial in some runs only (record fewer steps, or a size that keeps it one way)"
+        )
+    return list(zip(mf, mr, of, orr, strict=True))
+
+
 def analyse(ev: dict, names: list[str]) -> None:
     tids = sorted({k[0] for k in ev})
     if len(tids) not in (1, 2):
@@ -130,21 +157,17 @@ def analyse(ev: dict, names: list[str]) -> None:
     for (tid, kind, fn), _ in list(ev.items()):
         if tid != main or kind != "f":
             continue
-        cols = [
-            ev[(main, "f", fn)],
-            ev[(main, "r", fn)],
-            ev[(other, "f", fn)],
-            ev[(other, "r", fn)],
-        ]
-        if len({len(c) for c in cols}) != 1:
-            raise SystemExit(f"unpaired events for {names[fn]}: lost samples? record fewer steps")
-        inst += [(*t, fn) for t in zip(*cols, strict=True)]
+        try:
+            inst += [(*t, fn) for t in pair_instances(ev, main, other, fn)]
+        except ValueError as exc:
+            raise SystemExit(f"{names[fn]}: {exc}") from None
     inst.sort()
     inst = inst[len(inst) // 3 :]  # steady state
-    tv = [k for k, n in enumerate(names) if n.startswith("tv_rates<2, ")]
-    nsteps = sum(1 for x in inst if x[4] in tv)
+    # a step runs each of the integrator's regions once: the most frequent of them counts steps
+    counts = collections.Counter(x[4] for x in inst if names[x[4]].startswith("pec_"))
+    nsteps = max(counts.values(), default=0)
     if nsteps == 0:
-        raise SystemExit("no tv_rates region in the trace")
+        raise SystemExit("no integrator (pec_*) region in the trace")
     per: dict[int, np.ndarray] = collections.defaultdict(lambda: np.zeros(4))
     gaps: dict[tuple[int, int], list[float]] = collections.defaultdict(list)
     total = dict(regions=0.0, main_waits=0.0, other_waits=0.0, between=0.0)
@@ -184,13 +207,22 @@ def main() -> None:
     ap.add_argument("--nx", type=int, default=100)
     ap.add_argument("--steps", type=int, default=600)
     ap.add_argument("--threads", type=int, default=2, choices=[1, 2])
+    ap.add_argument(
+        "--symbols",
+        help="an unstripped copy of the installed core of the same build (e.g. in the build "
+        "directory), to read the regions' addresses from; the probes go on the installed one",
+    )
     args = ap.parse_args()
     if os.geteuid() != 0:
         raise SystemExit("omp_timeline.py sets uprobes: run it as root")
     so = _core.__file__
-    funcs = outlined_functions(so)
+    symbols = args.symbols or so
+    funcs = outlined_functions(symbols)
     if not funcs:
-        raise SystemExit(f"{so}: no outlined OpenMP functions (stripped, or built without OpenMP)")
+        raise SystemExit(
+            f"{symbols}: no outlined OpenMP functions (stripped, or built without OpenMP): "
+            "give the unstripped module of the same build with --symbols"
+        )
     names = [short_name(m) for _, m in funcs]
     print(f"edacsph {edacsph.__version__}: {len(funcs)} parallel regions probed in {so}")
     set_probes(so, funcs)
