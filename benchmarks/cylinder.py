@@ -34,6 +34,11 @@ ST_REF = {100.0: 0.165}
 RE_SHEDDING = 47.0
 
 
+def second_half(t: np.ndarray) -> np.ndarray:
+    """The samples of the run's second half (the flow settled), as a mask."""
+    return t >= t[0] + 0.5 * (t[-1] - t[0])
+
+
 def force_summary(
     t: np.ndarray, cd: np.ndarray, cl: np.ndarray, D: float, U: float, re: float
 ) -> dict:
@@ -43,7 +48,7 @@ def force_summary(
     f D / U from the peak of the lift's spectrum (Hann window; zero crossings count the noise's
     too) and the amplitude of the sinusoid at that frequency fitted to the lift (least squares:
     the noise's share of the RMS left out)."""
-    keep = t >= t[0] + 0.5 * (t[-1] - t[0])
+    keep = second_half(t)
     t, cd, cl = t[keep], cd[keep], cl[keep]
     st = amp_fit = None
     dev = cl - cl.mean()
@@ -142,8 +147,7 @@ def main(argv: list[str] | None = None) -> int:
         P["D"], P["U"], a.re,
     )  # fmt: skip
     # the drag's pressure and viscous parts, over the same second half as the mean drag
-    tt = np.asarray(tab["t"])
-    half = tt >= tt[0] + 0.5 * (tt[-1] - tt[0])
+    half = second_half(np.asarray(tab["t"]))
     q = 0.5 * P["rho0"] * P["U"] ** 2 * P["D"]
     fs["cd_p"] = float(np.mean(np.asarray(tab["cylinder_fpx"])[half]) / q)
     fs["cd_v"] = float(np.mean(np.asarray(tab["cylinder_fvx"])[half]) / q)

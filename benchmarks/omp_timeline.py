@@ -132,10 +132,7 @@ def pair_instances(
     or a return alone does not say which run a thread's event belongs to: a region serial in
     some runs and parallel in others is refused."""
     mf, mr = ev[(main, "f", fn)], ev[(main, "r", fn)]
-    if main == other:
-        of, orr = mf, mr
-    else:
-        of, orr = ev.get((other, "f", fn), []), ev.get((other, "r", fn), [])
+    of, orr = ev.get((other, "f", fn), []), ev.get((other, "r", fn), [])  # main's if one thread
     if len(mf) != len(mr) or len(of) != len(orr):
         raise ValueError("unpaired entries and returns: lost samples? record fewer steps")
     if not of:

@@ -284,3 +284,47 @@ def test_impact_speed_writes_its_record(tmp_path: Path) -> None:
     for r in rows:
         assert r["build"] == "test" and r["off_us"] > 0 and r["on_us"] > 0
         assert r["ratio"] == pytest.approx(r["on_us"] / r["off_us"])
+
+
+def import_script(name: str) -> Any:
+    """benchmarks/<name>.py as a module."""
+    sys.path.insert(0, str(BENCH))
+    try:
+        return __import__(name)
+    finally:
+        sys.path.remove(str(BENCH))
+
+
+def test_cylinder_lift_fit_leaves_the_noise_out() -> None:
+    """The fitted lift amplitude is the shedding's, where sqrt(2) x RMS counts the noise too;
+    below the shedding onset there is no frequency to fit at."""
+    import numpy as np
+
+    cyl = import_script("cylinder")
+    t = np.linspace(0.0, 100.0, 4001)
+    noise = 0.2 * np.random.default_rng(7).standard_normal(len(t))
+    cl = 0.33 * np.sin(2 * np.pi * 0.165 * t + 0.4) + noise
+    fs = cyl.force_summary(t, 1.4 + 0 * t, cl, 1.0, 1.0, 100.0)
+    assert fs["strouhal"] == pytest.approx(0.165, rel=0.01)
+    assert fs["cl_amp_fit"] == pytest.approx(0.33, rel=0.03)
+    assert fs["cl_amp_rms"] > 0.4  # the RMS-based figure is inflated by the noise
+    assert fs["cd_mean"] == pytest.approx(1.4)
+    assert cyl.force_summary(t, 1.4 + 0 * t, cl, 1.0, 1.0, 20.0)["cl_amp_fit"] is None
+    assert cyl.second_half(t).sum() == 2001
+
+
+def test_omp_timeline_pairs_serial_regions_and_refuses_mixed_ones() -> None:
+    otl = import_script("omp_timeline")
+    main, other = 1, 2
+    ev = {(main, "f", 0): [0.0, 1.0], (main, "r", 0): [0.5, 1.5]}  # never on the other thread
+    assert otl.pair_instances(ev, main, other, 0) == [(0.0, 0.5, 0.0, 0.5), (1.0, 1.5, 1.0, 1.5)]
+    ev[(other, "f", 0)], ev[(other, "r", 0)] = [0.01, 0.99], [0.4, 1.4]  # the other's 2nd run
+    assert otl.pair_instances(ev, main, other, 0) == [(0.0, 0.5, 0.01, 0.4), (1.0, 1.5, 0.99, 1.4)]
+    ev[(other, "f", 0)], ev[(other, "r", 0)] = [0.01], [0.4]  # serial in one run only
+    with pytest.raises(ValueError, match="serial in some runs only"):
+        otl.pair_instances(ev, main, other, 0)
+    ev[(other, "r", 0)] = [0.4, 1.4]  # an entry lost
+    with pytest.raises(ValueError, match="unpaired entries and returns"):
+        otl.pair_instances(ev, main, other, 0)
+    one = {(main, "f", 0): [0.0], (main, "r", 0): [0.5]}  # a one-thread trace
+    assert otl.pair_instances(one, main, main, 0) == [(0.0, 0.5, 0.0, 0.5)]
